@@ -1,0 +1,384 @@
+// Biquad cascade runtime and its Tustin design from num(s)/den(s). This realises the JTF filter
+// Q(s) of eq. 26 of the reference chapter as a discrete cascade, via the bilinear (Tustin) map
+//   s = c (z - 1) / (z + 1),  c = 2 rate_Hz,  or  c = w_p / tan(w_p / (2 rate_Hz)) (pre-warped).
+// Design steps: validate, factor num and den in the s-plane (companion-matrix eigenvalues in
+// double, fixed-size Eigen storage, no heap), group the roots into monic first/second-order
+// factors, map each section on its own, round to float, and put the overall gain in `gain`.
+//
+// Conventions:
+//  * The cascade gain is applied at the OUTPUT: y = gain * section[n-1](...section[0](x)).
+//  * Each section is scaled to unit gain at a well-defined point (DC, else high frequency, else
+//    its resonance), so that signals inside the cascade stay near the input's size.
+//  * After rounding to float, `gain` is re-computed from the float coefficients so that the
+//    discrete gain at z = 1 equals num(0)/den(0) (or, when num(0) = 0 and the degrees are equal,
+//    the gain at z = -1 equals the continuous high-frequency gain num[0]/den[0]).
+#include "firmware/biquad.hpp"
+
+#include <cmath>
+
+// Eigen's blocked Householder path (instantiated, never run for n <= 8) trips GCC 12's
+// -Wmaybe-uninitialized inside Eigen itself; silence it for Eigen's code only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <Eigen/Eigenvalues>
+#pragma GCC diagnostic pop
+
+namespace jtf {
+namespace {
+
+using Complex = std::complex<double>;
+using CompanionMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFilterOrder, kMaxFilterOrder>;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStabilityMargin = 1e-9;  // a pole is stable if Re p < -margin |p|
+constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue solve
+
+// Roots of a real polynomial: real ones, and one member of each complex-conjugate pair.
+struct Roots {
+  double real[kMaxFilterOrder] = {};
+  int real_count = 0;
+  Complex pair[kMaxBiquads] = {};
+  int pair_count = 0;
+};
+
+// A monic factor c[0] s^2 + c[1] s + c[2]: order 2 has c[0] = 1, order 1 has c = {0, 1, -r},
+// order 0 is the constant 1.
+struct Factor {
+  double c[3] = {0.0, 0.0, 1.0};
+  int order = 0;
+};
+
+// A polynomial in z^-1 (coef[0] + coef[1] z^-1 + coef[2] z^-2) and its exact values at z = +-1.
+struct Discrete {
+  double coef[3] = {};
+  double at_plus_one = 0.0;
+  double at_minus_one = 0.0;
+};
+
+int clamped_count(int count) { return count < 0 ? 0 : (count > kMaxBiquads ? kMaxBiquads : count); }
+int clamped_len(int len) { return len < 0 ? 0 : (len > kMaxFilterOrder + 1 ? kMaxFilterOrder + 1 : len); }
+
+// Horner evaluation of c[0] s^(len-1) + ... + c[len-1] and of its derivative.
+Complex evaluate(const double* c, int len, Complex s, Complex* derivative = nullptr) {
+  Complex value = 0.0;
+  Complex slope = 0.0;
+  for (int k = 0; k < len; ++k) {
+    slope = slope * s + value;
+    value = value * s + c[k];
+  }
+  if (derivative != nullptr) *derivative = slope;
+  return value;
+}
+
+// Newton steps on the unscaled polynomial, kept only while they reduce |p(root)|.
+Complex polish(const double* c, int degree, Complex root) {
+  Complex slope;
+  Complex value = evaluate(c, degree + 1, root, &slope);
+  for (int step = 0; step < kNewtonPolishSteps && value != 0.0 && slope != 0.0; ++step) {
+    const Complex next = root - value / slope;
+    Complex next_slope;
+    const Complex next_value = evaluate(c, degree + 1, next, &next_slope);
+    if (!(std::abs(next_value) < std::abs(value))) break;
+    root = next;
+    value = next_value;
+    slope = next_slope;
+  }
+  return root;
+}
+
+// Roots of c[0] s^n + ... + c[n] with c[0] != 0, c[n] != 0, n <= kMaxFilterOrder. The variable
+// is scaled (s = sigma t, |constant term| = 1) so the companion matrix is well balanced.
+bool find_roots(const double* c, int degree, Roots& roots) {
+  if (degree == 0) return true;
+  if (degree == 1) {
+    roots.real[roots.real_count++] = -c[1] / c[0];
+    return true;
+  }
+  const double sigma = std::pow(std::abs(c[degree] / c[0]), 1.0 / degree);
+  CompanionMatrix companion = CompanionMatrix::Zero(degree, degree);
+  double sigma_power = 1.0;
+  for (int k = 1; k <= degree; ++k) {
+    sigma_power *= sigma;
+    companion(0, k - 1) = -c[k] / (c[0] * sigma_power);
+    if (k < degree) companion(k, k - 1) = 1.0;
+  }
+  Eigen::EigenSolver<CompanionMatrix> solver(degree);  // storage within the fixed maximum size
+  solver.compute(companion, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) return false;
+  int lower_count = 0;
+  for (int i = 0; i < degree; ++i) {
+    const Complex eigenvalue = solver.eigenvalues()(i) * sigma;
+    if (!std::isfinite(eigenvalue.real()) || !std::isfinite(eigenvalue.imag())) return false;
+    if (eigenvalue.imag() == 0.0) {  // Eigen returns real eigenvalues with an exact zero imag
+      roots.real[roots.real_count++] = polish(c, degree, eigenvalue).real();
+    } else if (eigenvalue.imag() > 0.0) {
+      if (roots.pair_count >= kMaxBiquads) return false;
+      roots.pair[roots.pair_count++] = polish(c, degree, eigenvalue);
+    } else {
+      ++lower_count;
+    }
+  }
+  return lower_count == roots.pair_count;
+}
+
+// Complex pairs first, then real roots two by two, then a leftover first-order factor (last).
+// Real roots are sorted by magnitude: the leftover first-order factor takes the slowest one and
+// the pairs are formed outside-in (slowest with fastest). A section's DC denominator
+// 1 + a1 + a2 scales with the product of its pole magnitudes, and float coefficients can only
+// hold it to an absolute 2^-25, so this keeps the worst section as well conditioned as possible.
+int make_factors(const Roots& roots, Factor* factors) {
+  int count = 0;
+  for (int i = 0; i < roots.pair_count; ++i) {
+    factors[count++] = {{1.0, -2.0 * roots.pair[i].real(), std::norm(roots.pair[i])}, 2};
+  }
+  double sorted[kMaxFilterOrder];
+  const int n = roots.real_count;
+  for (int i = 0; i < n; ++i) {  // insertion sort, at most 8 x 8 steps
+    int j = i;
+    for (; j > 0 && std::abs(sorted[j - 1]) > std::abs(roots.real[i]); --j) sorted[j] = sorted[j - 1];
+    sorted[j] = roots.real[i];
+  }
+  const int first = n % 2;  // sorted[0] is the leftover when n is odd
+  for (int i = 0; i < (n - first) / 2; ++i) {
+    const double r0 = sorted[first + i];
+    const double r1 = sorted[n - 1 - i];
+    factors[count++] = {{1.0, -(r0 + r1), r0 * r1}, 2};
+  }
+  if (first == 1) factors[count++] = {{0.0, 1.0, -sorted[0]}, 1};
+  return count;
+}
+
+// Scale of a section num/den (both monic) giving it unit gain at DC; if num(0) = 0, unit gain
+// at high frequency (equal orders); else (num = s over a quadratic) unit gain at resonance.
+double section_scale(const Factor& num, const Factor& den) {
+  if (num.c[2] != 0.0) return den.c[2] / num.c[2];
+  if (num.order == den.order) return 1.0;
+  return den.c[1];
+}
+
+// Tustin map of one polynomial of a section of order `order`, multiplied by (z+1)^order / z^order
+// and divided by `divisor`.
+Discrete bilinear(const Factor& p, int order, double c, double divisor) {
+  const double cc = c * c;
+  Discrete d;
+  if (order == 2) {
+    d = {{p.c[0] * cc + p.c[1] * c + p.c[2], 2.0 * (p.c[2] - p.c[0] * cc),
+          p.c[0] * cc - p.c[1] * c + p.c[2]},
+         4.0 * p.c[2], 4.0 * p.c[0] * cc};
+  } else {
+    d = {{p.c[1] * c + p.c[2], p.c[2] - p.c[1] * c, 0.0}, 2.0 * p.c[2], 2.0 * p.c[1] * c};
+  }
+  for (double& value : d.coef) value /= divisor;
+  d.at_plus_one /= divisor;
+  d.at_minus_one /= divisor;
+  return d;
+}
+
+// Rounds to float, choosing the last coefficient so that the smaller (worse conditioned) of the
+// values at z = +1 and z = -1 stays as exact as float allows: poles or zeros close to z = 1 (low
+// frequencies at a high rate) would otherwise lose most of their DC accuracy.
+void round_to_float(const Discrete& d, int order, float* out) {
+  const bool keep_plus = std::abs(d.at_plus_one) <= std::abs(d.at_minus_one);
+  const double first = static_cast<double>(out[0] = static_cast<float>(d.coef[0]));
+  if (order == 1) {
+    out[1] = static_cast<float>(keep_plus ? d.at_plus_one - first : first - d.at_minus_one);
+    out[2] = 0.0f;
+    return;
+  }
+  const double second = static_cast<double>(out[1] = static_cast<float>(d.coef[1]));
+  out[2] = static_cast<float>(keep_plus ? d.at_plus_one - first - second
+                                        : d.at_minus_one - first + second);
+}
+
+// Gain of a float section at z = +1 (sign = 1) or z = -1 (sign = -1), computed in double.
+double section_gain_at(const Biquad& q, double sign) {
+  const auto d = [](float v) { return static_cast<double>(v); };
+  return (d(q.b0) + sign * d(q.b1) + d(q.b2)) / (1.0 + sign * d(q.a1) + d(q.a2));
+}
+
+}  // namespace
+
+float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x) {
+  float signal = x;
+  const int count = clamped_count(filter.count);
+  for (int i = 0; i < count; ++i) {  // transposed direct form II
+    const Biquad& q = filter.section[i];
+    const float y = q.b0 * signal + state.s1[i];
+    state.s1[i] = q.b1 * signal - q.a1 * y + state.s2[i];
+    state.s2[i] = q.b2 * signal - q.a2 * y;
+    signal = y;
+  }
+  return filter.gain * signal;  // gain at the output
+}
+
+void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, float x) {
+  double input = static_cast<double>(x);
+  const int count = clamped_count(filter.count);
+  for (int i = 0; i < count; ++i) {  // fixed point of the recursion for a constant input
+    const Biquad& q = filter.section[i];
+    const double output = section_gain_at(q, 1.0) * input;
+    const double s2 = static_cast<double>(q.b2) * input - static_cast<double>(q.a2) * output;
+    const double s1 = static_cast<double>(q.b1) * input - static_cast<double>(q.a1) * output + s2;
+    state.s1[i] = static_cast<float>(s1);
+    state.s2[i] = static_cast<float>(s2);
+    input = output;
+  }
+}
+
+std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double w_rad_s,
+                                             double rate_Hz) {
+  const Complex z_inv = std::exp(Complex(0.0, -w_rad_s / rate_Hz));
+  Complex response = static_cast<double>(filter.gain);
+  const int count = clamped_count(filter.count);
+  for (int i = 0; i < count; ++i) {
+    const Biquad& q = filter.section[i];
+    const double b[3] = {static_cast<double>(q.b0), static_cast<double>(q.b1),
+                         static_cast<double>(q.b2)};
+    const double a[3] = {1.0, static_cast<double>(q.a1), static_cast<double>(q.a2)};
+    // Polynomials in z^-1, lowest power first: evaluate() takes highest first, so reverse.
+    const double b_rev[3] = {b[2], b[1], b[0]};
+    const double a_rev[3] = {a[2], a[1], a[0]};
+    response *= evaluate(b_rev, 3, z_inv) / evaluate(a_rev, 3, z_inv);
+  }
+  return response;
+}
+
+bool make_continuous_tf(const double* num, int num_len, const double* den, int den_len,
+                        ContinuousTf& out) {
+  if (num_len < 0 || den_len < 0 || num_len > kMaxFilterOrder + 1 ||
+      den_len > kMaxFilterOrder + 1 || (num_len > 0 && num == nullptr) ||
+      (den_len > 0 && den == nullptr)) {
+    return false;
+  }
+  out = ContinuousTf{};
+  for (int k = 0; k < num_len; ++k) out.num[k] = num[k];
+  for (int k = 0; k < den_len; ++k) out.den[k] = den[k];
+  out.num_len = num_len;
+  out.den_len = den_len;
+  return true;
+}
+
+std::complex<double> continuous_response(const ContinuousTf& tf, std::complex<double> s) {
+  return evaluate(tf.num, clamped_len(tf.num_len), s) / evaluate(tf.den, clamped_len(tf.den_len), s);
+}
+
+const char* to_string(FilterDesignError error) {
+  switch (error) {
+    case FilterDesignError::kOk: return "ok";
+    case FilterDesignError::kEmpty: return "numerator or denominator has no coefficient";
+    case FilterDesignError::kNotFinite: return "a coefficient or a designed value is NaN or infinite";
+    case FilterDesignError::kLeadingZero: return "denominator's leading coefficient is zero";
+    case FilterDesignError::kImproper: return "numerator degree exceeds denominator degree (improper)";
+    case FilterDesignError::kTooHighOrder: return "filter order above 8";
+    case FilterDesignError::kUnstable:
+      return "denominator has a pole with non-negative real part (Q must be stable)";
+    case FilterDesignError::kBadRate: return "sample rate is not finite and positive";
+    case FilterDesignError::kBadPrewarp:
+      return "pre-warp frequency is negative, not finite, or at or above Nyquist";
+    case FilterDesignError::kRootFindingFailed: return "polynomial root finding did not converge";
+  }
+  return "unknown filter design error";
+}
+
+FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double prewarp_rad_s,
+                                BiquadCascade& out) {
+  using E = FilterDesignError;
+  if (tf.num_len <= 0 || tf.den_len <= 0) return E::kEmpty;
+  if (tf.num_len > kMaxFilterOrder + 1 || tf.den_len > kMaxFilterOrder + 1) return E::kTooHighOrder;
+  for (int k = 0; k < tf.num_len; ++k) if (!std::isfinite(tf.num[k])) return E::kNotFinite;
+  for (int k = 0; k < tf.den_len; ++k) if (!std::isfinite(tf.den[k])) return E::kNotFinite;
+  if (!std::isfinite(rate_Hz) || !(rate_Hz > 0.0)) return E::kBadRate;
+  if (!std::isfinite(prewarp_rad_s) || prewarp_rad_s < 0.0 || prewarp_rad_s >= kPi * rate_Hz) {
+    return E::kBadPrewarp;
+  }
+  int num_first = 0;  // strip the numerator's leading zeros
+  for (; num_first < tf.num_len && tf.num[num_first] == 0.0; ++num_first) {}
+  const double* num = tf.num + num_first;
+  const int num_len = tf.num_len - num_first;  // 0: identically zero numerator (Q = 0)
+  const double* den = tf.den;
+  const int den_degree = tf.den_len - 1;
+  if (den[0] == 0.0) return E::kLeadingZero;
+  if (num_len - 1 > den_degree) return E::kImproper;
+
+  // Poles. Hurwitz's necessary condition (all coefficients of one sign, none zero) rejects poles
+  // at s = 0 and purely imaginary pairs exactly; the roots then give the general test.
+  for (int k = 1; k <= den_degree; ++k) if (!(den[k] / den[0] > 0.0)) return E::kUnstable;
+  Roots poles;
+  if (!find_roots(den, den_degree, poles)) return E::kRootFindingFailed;
+  for (int i = 0; i < poles.real_count; ++i) if (!(poles.real[i] < 0.0)) return E::kUnstable;
+  for (int i = 0; i < poles.pair_count; ++i) {
+    if (!(poles.pair[i].real() < -kStabilityMargin * std::abs(poles.pair[i]))) return E::kUnstable;
+  }
+  if (num_len == 0) {  // Q = 0
+    out = BiquadCascade{};
+    return E::kOk;
+  }
+
+  // Zeros: those at s = 0 exactly (trailing zero coefficients) first, then the others.
+  int num_degree = num_len - 1;
+  Roots zeros;
+  for (; num_degree > 0 && num[num_degree] == 0.0; --num_degree) {
+    zeros.real[zeros.real_count++] = 0.0;
+  }
+  if (!find_roots(num, num_degree, zeros)) return E::kRootFindingFailed;
+
+  // Sections: one per denominator factor; numerator factors go to the quadratic sections in
+  // order, and a first-order numerator factor to the first-order section if there is one.
+  Factor den_factors[kMaxBiquads];
+  Factor num_factors[kMaxBiquads];
+  const int count = make_factors(poles, den_factors);
+  const int num_count = make_factors(zeros, num_factors);
+  Factor section_num[kMaxBiquads];
+  int next = 0;
+  for (int k = 0; k < num_count; ++k) {
+    const bool to_last =
+        count > 0 && num_factors[k].order == 1 && den_factors[count - 1].order == 1;
+    const int target = to_last ? count - 1 : next++;
+    if (target >= count || num_factors[k].order > den_factors[target].order) {
+      return E::kRootFindingFailed;  // cannot happen for a proper tf; kept as a guard
+    }
+    section_num[target] = num_factors[k];
+  }
+
+  // Tustin map of every section, then rounding to float.
+  const double c = prewarp_rad_s > 0.0 ? prewarp_rad_s / std::tan(prewarp_rad_s / (2.0 * rate_Hz))
+                                       : 2.0 * rate_Hz;
+  const double leading_ratio = num[0] / den[0];
+  double gain = leading_ratio;
+  BiquadCascade result;
+  result.count = count;
+  for (int i = 0; i < count; ++i) {
+    const int order = den_factors[i].order;
+    const double scale = section_scale(section_num[i], den_factors[i]);
+    const Discrete d = bilinear(den_factors[i], order, c, 1.0);
+    const Discrete a = bilinear(den_factors[i], order, c, d.coef[0]);  // a0 = 1
+    const Discrete b = bilinear(section_num[i], order, c, d.coef[0] / scale);
+    float a_float[3];
+    float b_float[3];
+    round_to_float(a, order, a_float);
+    round_to_float(b, order, b_float);
+    result.section[i] = {b_float[0], b_float[1], b_float[2], a_float[1], a_float[2]};
+    gain /= scale;
+  }
+
+  // Re-normalise on the float coefficients at z = 1 (DC) or, failing that, z = -1 (s -> inf).
+  const bool dc_defined = num[num_len - 1] != 0.0;
+  if (dc_defined || num_len - 1 == den_degree) {
+    const double sign = dc_defined ? 1.0 : -1.0;
+    gain = dc_defined ? num[num_len - 1] / den[den_degree] : leading_ratio;
+    for (int i = 0; i < count; ++i) gain /= section_gain_at(result.section[i], sign);
+  }
+  result.gain = static_cast<float>(gain);
+  bool finite = std::isfinite(result.gain);
+  for (int i = 0; i < count; ++i) {
+    const Biquad& q = result.section[i];
+    finite = finite && std::isfinite(q.b0) && std::isfinite(q.b1) && std::isfinite(q.b2) &&
+             std::isfinite(q.a1) && std::isfinite(q.a2);
+  }
+  if (!finite) return E::kNotFinite;
+  out = result;
+  return E::kOk;
+}
+
+}  // namespace jtf

@@ -1,0 +1,82 @@
+// The servo core: its state, the tick (servo_tick.cpp) and the commands that act on it
+// (servo_commands.cpp). No heap, no exceptions; the tick's work is bounded.
+#pragma once
+#include <cstdint>
+
+#include "firmware/biquad.hpp"
+#include "firmware/config.hpp"
+#include "firmware/config_check.hpp"
+#include "firmware/pid.hpp"
+#include "firmware/torque_sensor.hpp"
+#include "hal/servo_hal.hpp"
+
+namespace jtf {
+
+enum class Mode : std::uint8_t { kDisabled = 0, kTorque = 1, kPosition = 2 };
+
+enum class CommandResult : std::uint8_t {
+  kOk = 0,
+  kNotFinite,    // NaN or Inf in the command: ignored
+  kOutOfRange,   // a value outside its range: ignored
+  kFaulted,      // a fault is latched: clear it first
+  kNotReady,     // the start-up auto-zero has not finished
+};
+const char* to_string(CommandResult result);
+
+struct PositionSetpoint {
+  float theta_rad = 0.0f;
+  float omega_rad_s = 0.0f;   // velocity feedforward
+  float tau_ff_Nm = 0.0f;     // torque feedforward
+};
+
+// Ranges a setpoint must respect (otherwise kOutOfRange).
+inline constexpr float kMaxSetpointAngleRad = 1.0e4f;
+inline constexpr float kMaxSetpointVelocityRadS = 1.0e3f;
+
+struct Servo {
+  ServoConfig config;
+  BiquadCascade q_filter;   // Q(z), designed from config.q_filter at config.rate_Hz
+  float dt_s = 1.0e-4f;
+
+  // Measurements of the latest tick.
+  TorqueSensorState sensor;
+  std::int64_t encoder_counts = 0;
+  bool have_encoder = false;
+  float theta_rad = 0.0f;
+  float omega_rad_s = 0.0f;
+
+  // Control state.
+  Mode mode = Mode::kDisabled;
+  bool jtf_enabled = true;
+  PositionSetpoint position_setpoint;
+  float torque_setpoint_Nm = 0.0f;
+  BiquadState q_state;
+  PidState pid;
+
+  // Outputs of the latest tick.
+  float q_feedforward_Nm = 0.0f;   // Q(s) tau_J
+  float u_Nm = 0.0f;               // position loop (or torque setpoint) output
+  float tau_motor_cmd_Nm = 0.0f;   // tau_Md after limits, sent to the motor
+
+  std::uint16_t faults = 0;        // latched fault bits (faults.hpp)
+  std::uint32_t ticks = 0;
+  std::uint32_t ticks_since_setpoint = 0;
+};
+
+// First configuration: validates, resets all state and starts the auto-zero.
+ConfigStatus servo_init(Servo& servo, const ServoConfig& config);
+
+// Later configuration changes: validated first; on any error nothing changes. Changing
+// rate_Hz or the sensor's ADC settings requires the servo to be disabled.
+ConfigStatus servo_configure(Servo& servo, const ServoConfig& config);
+
+// One tick at config.rate_Hz (servo_tick.cpp).
+void servo_tick(Servo& servo, hal::ServoHal& hal);
+
+CommandResult servo_set_mode(Servo& servo, Mode mode);
+CommandResult servo_set_position(Servo& servo, const PositionSetpoint& setpoint);
+CommandResult servo_set_torque(Servo& servo, float tau_Nm);
+CommandResult servo_set_jtf(Servo& servo, bool enabled);
+void servo_clear_faults(Servo& servo);
+
+}  // namespace jtf

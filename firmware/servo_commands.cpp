@@ -1,0 +1,131 @@
+// Configuration and commands of the servo core. None of these run inside the tick; each either
+// takes effect whole or, on a rejection, changes nothing.
+#include <cmath>
+
+#include "firmware/faults.hpp"
+#include "firmware/servo.hpp"
+
+namespace jtf {
+namespace {
+
+bool finite(float x) { return std::isfinite(x); }
+
+// The u that keeps tau_Md continuous if the loop took over now (bumpless transfer).
+float u_for_continuity(const Servo& s) {
+  return s.tau_motor_cmd_Nm - (s.jtf_enabled ? s.q_feedforward_Nm : 0.0f);
+}
+
+}  // namespace
+
+const char* to_string(CommandResult result) {
+  switch (result) {
+    case CommandResult::kOk: return "ok";
+    case CommandResult::kNotFinite: return "rejected: NaN or Inf in the command";
+    case CommandResult::kOutOfRange: return "rejected: value out of range";
+    case CommandResult::kFaulted: return "rejected: a fault is latched, clear it first";
+    case CommandResult::kNotReady: return "rejected: torque sensor auto-zero not finished";
+  }
+  return "unknown";
+}
+
+const char* fault_name(std::uint16_t code) {
+  switch (code) {
+    case kFaultNone: return "none";
+    case kFaultAdcRail: return "adc_rail";
+    case kFaultOverload: return "overload";
+    case kFaultTorqueRate: return "torque_rate";
+    case kFaultWatchdog: return "watchdog";
+    default: return "unknown";
+  }
+}
+
+ConfigStatus servo_init(Servo& s, const ServoConfig& config) {
+  BiquadCascade q;
+  const ConfigStatus status = check_servo_config(config, q);
+  if (!status.ok) return status;
+  s = Servo{};
+  s.config = config;
+  s.q_filter = q;
+  s.dt_s = 1.0f / config.rate_Hz;
+  torque_sensor_start(config.sensor, s.sensor);
+  return status;
+}
+
+ConfigStatus servo_configure(Servo& s, const ServoConfig& config) {
+  BiquadCascade q;
+  const ConfigStatus status = check_servo_config(config, q);
+  if (!status.ok) return status;
+  const bool needs_disabled =
+      config.rate_Hz != s.config.rate_Hz || config.sensor.adc_bits != s.config.sensor.adc_bits ||
+      config.sensor.adc_full_scale_V != s.config.sensor.adc_full_scale_V ||
+      config.encoder.counts_per_rev != s.config.encoder.counts_per_rev;
+  if (needs_disabled && s.mode != Mode::kDisabled)
+    return {false, "servo", "rate, ADC or encoder settings change only while disabled"};
+  s.config = config;
+  s.dt_s = 1.0f / config.rate_Hz;
+  s.q_filter = q;
+  s.q_state = BiquadState{};  // a new Q starts from rest
+  return status;
+}
+
+CommandResult servo_set_mode(Servo& s, Mode mode) {
+  if (mode == Mode::kDisabled) {
+    s.mode = mode;
+    return CommandResult::kOk;
+  }
+  if (mode != Mode::kTorque && mode != Mode::kPosition) return CommandResult::kOutOfRange;
+  if (s.faults != kFaultNone) return CommandResult::kFaulted;
+  if (!torque_sensor_zeroed(s.sensor)) return CommandResult::kNotReady;
+  if (mode == s.mode) return CommandResult::kOk;
+
+  // Bumpless transfer: the new mode starts from the torque being commanded now.
+  if (mode == Mode::kTorque) {
+    s.torque_setpoint_Nm = u_for_continuity(s);
+  } else {
+    s.position_setpoint = PositionSetpoint{s.theta_rad, 0.0f, 0.0f};  // hold where it is
+    const PidInput in{s.theta_rad, 0.0f, 0.0f, s.theta_rad, s.omega_rad_s};
+    pid_initialise(s.config.pid, s.pid, in, u_for_continuity(s));
+  }
+  s.mode = mode;
+  s.ticks_since_setpoint = 0;
+  return CommandResult::kOk;
+}
+
+CommandResult servo_set_position(Servo& s, const PositionSetpoint& sp) {
+  if (!finite(sp.theta_rad) || !finite(sp.omega_rad_s) || !finite(sp.tau_ff_Nm))
+    return CommandResult::kNotFinite;
+  if (std::fabs(sp.theta_rad) > kMaxSetpointAngleRad ||
+      std::fabs(sp.omega_rad_s) > kMaxSetpointVelocityRadS ||
+      std::fabs(sp.tau_ff_Nm) > s.config.limits.torque_limit_Nm)
+    return CommandResult::kOutOfRange;
+  s.position_setpoint = sp;
+  s.ticks_since_setpoint = 0;
+  return CommandResult::kOk;
+}
+
+CommandResult servo_set_torque(Servo& s, float tau_Nm) {
+  if (!finite(tau_Nm)) return CommandResult::kNotFinite;
+  if (std::fabs(tau_Nm) > s.config.limits.torque_limit_Nm) return CommandResult::kOutOfRange;
+  s.torque_setpoint_Nm = tau_Nm;
+  s.ticks_since_setpoint = 0;
+  return CommandResult::kOk;
+}
+
+CommandResult servo_set_jtf(Servo& s, bool enabled) {
+  if (enabled == s.jtf_enabled) return CommandResult::kOk;
+  // Bumpless in position mode: the integral takes over the step of the JTF term.
+  if (s.mode == Mode::kPosition && s.config.pid.ki > 0.0f) {
+    const float step_Nm = enabled ? -s.q_feedforward_Nm : s.q_feedforward_Nm;
+    const float limit = s.config.pid.integrator_limit_Nm;
+    s.pid.integral_Nm = std::fmax(-limit, std::fmin(limit, s.pid.integral_Nm + step_Nm));
+  }
+  s.jtf_enabled = enabled;
+  return CommandResult::kOk;
+}
+
+void servo_clear_faults(Servo& s) {
+  s.faults = kFaultNone;
+  s.mode = Mode::kDisabled;
+}
+
+}  // namespace jtf

@@ -1,0 +1,112 @@
+// The servo tick, top to bottom in the order of the block diagram (Fig. 8 of the chapter):
+//   bridge ADC -> offset/gain correction -> tau_J (eq. 12) -> Q(s) tau_J -> PID on position
+//   -> tau_Md = Q(s) tau_J + u (eq. 26, eq. 10) -> torque and slew limits -> motor command.
+// The supervisor's latch sits between the measurements and the command, so a fault detected
+// in this tick already commands the safe reaction in this tick.
+#include <algorithm>
+
+#include "firmware/faults.hpp"
+#include "firmware/servo.hpp"
+
+namespace jtf {
+namespace {
+
+constexpr float kTwoPi = 6.283185307f;
+
+// Position from the encoder, velocity by differencing the integer counts and a first-order
+// low-pass (the derivative-on-measurement filter of the PID).
+void update_encoder(Servo& s, std::int64_t counts) {
+  const std::int64_t cpr = s.config.encoder.counts_per_rev;
+  const float rad_per_count = kTwoPi / static_cast<float>(cpr);
+  const std::int64_t turns = counts / cpr;
+  s.theta_rad = static_cast<float>(turns) * kTwoPi +
+                static_cast<float>(counts - turns * cpr) * rad_per_count;
+  if (s.have_encoder) {
+    const float raw_rad_s =
+        static_cast<float>(counts - s.encoder_counts) * rad_per_count * s.config.rate_Hz;
+    const float tau_s = s.config.encoder.velocity_filter_s;
+    s.omega_rad_s += (s.dt_s / (tau_s + s.dt_s)) * (raw_rad_s - s.omega_rad_s);
+  }
+  s.encoder_counts = counts;
+  s.have_encoder = true;
+}
+
+}  // namespace
+
+void servo_tick(Servo& s, hal::ServoHal& hal) {
+  const ServoConfig& c = s.config;
+  ++s.ticks;
+
+  // 1-3. Bridge ADC -> tau_S -> tau_J = alpha tau_S + beta (eq. 12), with the sensor faults.
+  std::uint16_t new_faults =
+      torque_sensor_update(c.sensor, c.rate_Hz, s.sensor, hal.bridge_adc.read_counts());
+  const float tau_joint_Nm = s.sensor.tau_joint_Nm;
+
+  // Rotor position and velocity.
+  update_encoder(s, hal.encoder.read_counts());
+
+  // Setpoint watchdog.
+  if (s.mode != Mode::kDisabled) {
+    ++s.ticks_since_setpoint;
+    const float silent_s = static_cast<float>(s.ticks_since_setpoint) * s.dt_s;
+    if (c.supervisor.watchdog_timeout_s > 0.0f && silent_s > c.supervisor.watchdog_timeout_s)
+      new_faults |= kFaultWatchdog;
+  }
+
+  // Supervisor: any fault latches and disables the servo until cleared.
+  if (new_faults != kFaultNone) {
+    s.faults |= new_faults;
+    s.mode = Mode::kDisabled;
+  }
+  const bool ready = torque_sensor_zeroed(s.sensor);
+
+  // 4. Q(s) tau_J: the torque feedforward of eq. 26. The filter runs every tick once the
+  //    sensor is zeroed so that its state is always current.
+  if (ready) s.q_feedforward_Nm = biquad_cascade_step(s.q_filter, s.q_state, tau_joint_Nm);
+  const float q_term_Nm = s.jtf_enabled ? s.q_feedforward_Nm : 0.0f;
+
+  // 5. u: the PID position loop, or the torque setpoint.
+  switch (s.mode) {
+    case Mode::kDisabled:
+      s.u_Nm = 0.0f;
+      break;
+    case Mode::kTorque:
+      s.u_Nm = s.torque_setpoint_Nm;
+      break;
+    case Mode::kPosition: {
+      const PidInput in{s.position_setpoint.theta_rad, s.position_setpoint.omega_rad_s,
+                        s.position_setpoint.tau_ff_Nm, s.theta_rad, s.omega_rad_s};
+      s.u_Nm = pid_step(c.pid, s.dt_s, s.pid, in);
+      break;
+    }
+  }
+
+  // 6. tau_Md = Q(s) tau_J + u (eq. 26; eq. 10 with Q = 1). Disabled or faulted: the safe
+  //    reaction instead.
+  float tau_Md = 0.0f;
+  bool bypass_slew = false;
+  if (s.faults != kFaultNone) {
+    if (c.supervisor.safe_reaction == SafeReaction::kDampedHold)
+      tau_Md = -c.supervisor.damped_hold_kd * s.omega_rad_s;
+    else
+      bypass_slew = true;  // torque off now, not at the slew rate
+  } else if (s.mode == Mode::kDisabled) {
+    bypass_slew = true;
+  } else {
+    tau_Md = q_term_Nm + s.u_Nm;
+  }
+
+  // 7. Torque and slew limits.
+  const float limit = c.limits.torque_limit_Nm;
+  tau_Md = std::clamp(tau_Md, -limit, limit);
+  if (!bypass_slew) {
+    const float step = c.limits.slew_limit_Nm_per_s * s.dt_s;
+    tau_Md = std::clamp(tau_Md, s.tau_motor_cmd_Nm - step, s.tau_motor_cmd_Nm + step);
+  }
+  s.tau_motor_cmd_Nm = tau_Md;
+
+  // 8. Motor command.
+  hal.motor.command_torque(tau_Md);
+}
+
+}  // namespace jtf

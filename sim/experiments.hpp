@@ -1,0 +1,51 @@
+// The chapter's experiments (section 7) on the simulated joint running the servo core.
+//   disturbance: ramp reference under the PID while the dynamometer injects random torque
+//                (Figs 10-11);
+//   payload:     the 7.2 kg link tracking theta_d = (pi/4) cos(pi t / 3) (Fig 12);
+//   sensitivity: |theta / tau_J|(j w) by sine dwell of the dynamometer torque.
+// Q(s) is whatever the rig's servo config holds (set it from --q).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/rig_config.hpp"
+
+namespace jtf::sim {
+
+struct ExperimentOptions {
+  double seconds = 0.0;                    // 0: the experiment's default duration
+  std::optional<std::uint64_t> seed;       // disturbance seed (default: the config's)
+  std::vector<double> freqs_rad_s{1.0, 5.0, 10.0};  // sensitivity only
+};
+
+// One row of the trace, SI units (the CSV columns).
+struct TraceRow {
+  double t, theta_ref, theta, tau_joint, tau_motor_cmd, tau_disturbance;
+};
+
+struct ExperimentResult {
+  std::string experiment;
+  double rms_error_rad = 0.0;      // theta_ref - theta over the scored window
+  double max_error_rad = 0.0;
+  double rms_tau_joint_Nm = 0.0;
+  std::uint64_t ticks = 0;
+  std::uint16_t faults = 0;        // OR of the fault bits latched during the run
+  std::vector<double> freq_rad_s, magnitude_rad_per_Nm;  // sensitivity only
+  std::vector<TraceRow> trace;     // decimated to at most 1 kHz
+};
+
+inline const std::vector<std::string>& experiment_names() {
+  static const std::vector<std::string> names{"disturbance", "payload", "sensitivity"};
+  return names;
+}
+
+// Throws ConfigError for an unknown experiment or bad options.
+ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
+                                const ExperimentOptions& options);
+
+std::string to_json(const ExperimentResult& result);
+void write_csv(const ExperimentResult& result, const std::string& path);
+
+}  // namespace jtf::sim

@@ -1,0 +1,363 @@
+#include "sim/rig_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include "firmware/config_check.hpp"
+
+namespace jtf::sim {
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& why) {
+  throw ConfigError(key + ": " + why);
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// A map section: rejects unknown keys up front, then reads the keys that are present.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, std::initializer_list<const char*> keys)
+      : node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) fail(path_, "must be a map of keys");
+    for (const auto& item : node_) {
+      const std::string key = item.first.as<std::string>();
+      bool known = false;
+      for (const char* k : keys) known = known || key == k;
+      if (!known) fail(join(path_, key), "unknown key");
+    }
+  }
+
+  bool has(const char* key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node node(const char* key) const { return node_[key]; }
+  std::string path(const char* key) const { return join(path_, key); }
+
+  void read(const char* key, double& out) const {
+    if (has(key)) out = number(node_[key], path(key));
+  }
+  void read(const char* key, float& out) const {
+    if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
+  }
+  void read(const char* key, int& out) const {
+    if (has(key)) out = static_cast<int>(integer(node_[key], path(key)));
+  }
+  void read(const char* key, std::int64_t& out) const {
+    if (has(key)) out = integer(node_[key], path(key));
+  }
+  void read(const char* key, std::uint64_t& out) const {
+    if (!has(key)) return;
+    const std::int64_t v = integer(node_[key], path(key));
+    if (v < 0) fail(path(key), "must be >= 0");
+    out = static_cast<std::uint64_t>(v);
+  }
+  void read(const char* key, bool& out) const {
+    if (!has(key)) return;
+    try {
+      out = node_[key].as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(path(key), "must be true or false");
+    }
+  }
+  void read(const char* key, std::vector<double>& out) const {
+    if (has(key)) out = numbers(node_[key], path(key), 0);
+  }
+  template <std::size_t N>
+  void read(const char* key, std::array<double, N>& out) const {
+    if (!has(key)) return;
+    const std::vector<double> v = numbers(node_[key], path(key), N);
+    std::copy(v.begin(), v.end(), out.begin());
+  }
+
+  static double number(const YAML::Node& n, const std::string& key) {
+    double v = 0.0;
+    if (!n.IsScalar()) fail(key, "must be a number");
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail(key, "must be finite (NaN and Inf are rejected)");
+    return v;
+  }
+  static std::int64_t integer(const YAML::Node& n, const std::string& key) {
+    const double v = number(n, key);
+    if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail(key, "must be an integer");
+    return static_cast<std::int64_t>(v);
+  }
+  static std::vector<double> numbers(const YAML::Node& n, const std::string& key,
+                                     std::size_t exact_size) {
+    if (!n.IsSequence() || n.size() == 0) fail(key, "must be a non-empty list of numbers");
+    if (exact_size != 0 && n.size() != exact_size)
+      fail(key, "must have " + std::to_string(exact_size) + " entries");
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      v.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+};
+
+ContinuousTf to_tf(const std::vector<double>& num, const std::vector<double>& den,
+                   const std::string& key) {
+  ContinuousTf tf;
+  if (!make_continuous_tf(num.data(), static_cast<int>(num.size()), den.data(),
+                          static_cast<int>(den.size()), tf))
+    fail(key, "order above " + std::to_string(kMaxFilterOrder));
+  return tf;
+}
+
+// q_filter: off | one | {num, den[, prewarp_rad_s]}
+void read_q_filter(const YAML::Node& n, const std::string& key, ContinuousTf& tf,
+                   double& prewarp_rad_s) {
+  if (n.IsScalar()) {
+    const std::string word = n.Scalar();
+    if (word == "off") tf = {{0.0}, 1, {1.0}, 1};
+    else if (word == "one") tf = {{1.0}, 1, {1.0}, 1};
+    else fail(key, "must be off, one or {num, den}, got '" + word + "'");
+    return;
+  }
+  const Section q(n, key, {"num", "den", "prewarp_rad_s"});
+  if (!q.has("num") || !q.has("den")) fail(key, "needs both num and den");
+  std::vector<double> num, den;
+  q.read("num", num);
+  q.read("den", den);
+  q.read("prewarp_rad_s", prewarp_rad_s);
+  tf = to_tf(num, den, key);
+}
+
+void read_sensor(const Section& s, SensorConfig& c) {
+  s.read("stiffness_Nm_per_rad", c.stiffness_Nm_per_rad);
+  s.read("damping_Nms_per_rad", c.damping_Nms_per_rad);
+  s.read("bending_stiffness_Nm_per_rad", c.bending_stiffness_Nm_per_rad);
+  if (s.has("sensitivity_matrix")) {
+    const YAML::Node m = s.node("sensitivity_matrix");
+    if (!m.IsSequence() || m.size() != 4) fail(s.path("sensitivity_matrix"), "must be 4 rows");
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::string key = s.path("sensitivity_matrix") + "[" + std::to_string(i) + "]";
+      const std::vector<double> row = Section::numbers(m[i], key, 6);
+      std::copy(row.begin(), row.end(), c.sensitivity_matrix[i].begin());
+    }
+  }
+  s.read("sign_vector", c.sign_vector);
+  s.read("gauge_gain_error", c.gauge_gain_error);
+  s.read("gauge_factor", c.gauge_factor);
+  s.read("excitation_V", c.excitation_V);
+  s.read("inamp_gain", c.inamp_gain);
+  s.read("offset_V", c.offset_V);
+  s.read("noise_rms_V", c.noise_rms_V);
+  s.read("adc_bits", c.adc_bits);
+  s.read("adc_full_scale_V", c.adc_full_scale_V);
+}
+
+void read_servo(const Section& s, ServoConfig& c) {
+  s.read("rate_Hz", c.rate_Hz);
+  if (s.has("calibration")) {
+    const Section k(s.node("calibration"), s.path("calibration"),
+                    {"sensor_gain_Nm_per_V", "sensor_offset_Nm", "autozero_samples"});
+    k.read("sensor_gain_Nm_per_V", c.sensor.sensor_gain_Nm_per_V);
+    k.read("sensor_offset_Nm", c.sensor.sensor_offset_Nm);
+    k.read("autozero_samples", c.sensor.autozero_samples);
+  }
+  if (s.has("faults")) {
+    const Section f(s.node("faults"), s.path("faults"), {"overload_Nm", "max_rate_Nm_per_s"});
+    f.read("overload_Nm", c.sensor.overload_Nm);
+    f.read("max_rate_Nm_per_s", c.sensor.max_rate_Nm_per_s);
+  }
+  s.read("velocity_filter_s", c.encoder.velocity_filter_s);
+  if (s.has("pid")) {
+    const Section p(s.node("pid"), s.path("pid"),
+                    {"kp", "ki", "kd", "output_limit_Nm", "integrator_limit_Nm", "anti_windup",
+                     "back_calculation_gain_per_s"});
+    p.read("kp", c.pid.kp);
+    p.read("ki", c.pid.ki);
+    p.read("kd", c.pid.kd);
+    p.read("output_limit_Nm", c.pid.output_limit_Nm);
+    p.read("integrator_limit_Nm", c.pid.integrator_limit_Nm);
+    p.read("back_calculation_gain_per_s", c.pid.back_calculation_gain_per_s);
+    if (p.has("anti_windup")) {
+      const std::string w = p.node("anti_windup").Scalar();
+      if (w == "clamp") c.pid.anti_windup = AntiWindup::kClamp;
+      else if (w == "back_calculation") c.pid.anti_windup = AntiWindup::kBackCalculation;
+      else fail(p.path("anti_windup"), "must be clamp or back_calculation, got '" + w + "'");
+    }
+  }
+  if (s.has("limits")) {
+    const Section l(s.node("limits"), s.path("limits"),
+                    {"torque_limit_Nm", "slew_limit_Nm_per_s"});
+    l.read("torque_limit_Nm", c.limits.torque_limit_Nm);
+    l.read("slew_limit_Nm_per_s", c.limits.slew_limit_Nm_per_s);
+  }
+  if (s.has("supervisor")) {
+    const Section v(s.node("supervisor"), s.path("supervisor"),
+                    {"safe_reaction", "damped_hold_kd", "watchdog_timeout_s"});
+    if (v.has("safe_reaction")) {
+      const std::string r = v.node("safe_reaction").Scalar();
+      if (r == "torque_off") c.supervisor.safe_reaction = SafeReaction::kTorqueOff;
+      else if (r == "damped_hold") c.supervisor.safe_reaction = SafeReaction::kDampedHold;
+      else fail(v.path("safe_reaction"), "must be torque_off or damped_hold, got '" + r + "'");
+    }
+    v.read("damped_hold_kd", c.supervisor.damped_hold_kd);
+    v.read("watchdog_timeout_s", c.supervisor.watchdog_timeout_s);
+  }
+}
+
+// The firmware names keys relative to ServoConfig; give them their place in the YAML file.
+std::string yaml_key_of_servo_key(const std::string& key) {
+  static const char* const kSensorKeys[][2] = {
+      {"sensor.sensor_gain_Nm_per_V", "servo.calibration.sensor_gain_Nm_per_V"},
+      {"sensor.sensor_offset_Nm", "servo.calibration.sensor_offset_Nm"},
+      {"sensor.autozero_samples", "servo.calibration.autozero_samples"},
+      {"sensor.overload_Nm", "servo.faults.overload_Nm"},
+      {"sensor.max_rate_Nm_per_s", "servo.faults.max_rate_Nm_per_s"},
+      {"encoder.velocity_filter_s", "servo.velocity_filter_s"}};
+  for (const auto& pair : kSensorKeys)
+    if (key == pair[0]) return pair[1];
+  if (key.rfind("servo", 0) == 0 || key.rfind("q_filter", 0) == 0 ||
+      key.rfind("sensor.", 0) == 0 || key.rfind("encoder.", 0) == 0)
+    return key;
+  return "servo." + key;
+}
+
+}  // namespace
+
+RigConfig default_rig_config() { return RigConfig{}; }
+
+void check_rig_config(const RigConfig& c) {
+  try {
+    validate(c.plant);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (!(std::isfinite(c.dynamometer_inertia_kgm2) && c.dynamometer_inertia_kgm2 > 0.0))
+    fail("dynamometer.inertia_kgm2", "must be > 0");
+  BiquadCascade q;
+  const ConfigStatus status = check_servo_config(c.servo, q);
+  if (!status.ok) fail(yaml_key_of_servo_key(status.key), status.message);
+}
+
+RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(std::string("yaml: ") + e.what());
+  }
+  RigConfig c = base;
+  if (root.IsNull()) return c;  // an empty file changes nothing
+  const Section top(root, "",
+                    {"actuator", "rotor", "sensor", "load", "dynamometer", "disturbance",
+                     "encoder", "servo", "q_filter", "sim"});
+  if (top.has("actuator")) {
+    const Section a(top.node("actuator"), "actuator", {"num", "den"});
+    a.read("num", c.plant.actuator.num);
+    a.read("den", c.plant.actuator.den);
+  }
+  if (top.has("rotor")) {
+    const Section r(top.node("rotor"), "rotor",
+                    {"inertia_kgm2", "viscous_Nms_per_rad", "coulomb_Nm",
+                     "coulomb_velocity_rad_s", "clamped"});
+    r.read("inertia_kgm2", c.plant.rotor.inertia_kgm2);
+    r.read("viscous_Nms_per_rad", c.plant.rotor.viscous_Nms_per_rad);
+    r.read("coulomb_Nm", c.plant.rotor.coulomb_Nm);
+    r.read("coulomb_velocity_rad_s", c.plant.rotor.coulomb_velocity_rad_s);
+    r.read("clamped", c.plant.rotor.clamped);
+  }
+  if (top.has("sensor")) {
+    read_sensor(Section(top.node("sensor"), "sensor",
+                        {"stiffness_Nm_per_rad", "damping_Nms_per_rad",
+                         "bending_stiffness_Nm_per_rad", "sensitivity_matrix", "sign_vector",
+                         "gauge_gain_error", "gauge_factor", "excitation_V", "inamp_gain",
+                         "offset_V", "noise_rms_V", "adc_bits", "adc_full_scale_V"}),
+                c.plant.sensor);
+  }
+  if (top.has("load")) {
+    const Section l(top.node("load"), "load",
+                    {"inertia_kgm2", "mass_kg", "com_m", "axial_offset_m"});
+    l.read("inertia_kgm2", c.plant.load.inertia_kgm2);
+    l.read("mass_kg", c.plant.load.mass_kg);
+    l.read("com_m", c.plant.load.com_m);
+    l.read("axial_offset_m", c.plant.load.axial_offset_m);
+  }
+  if (top.has("dynamometer")) {
+    const Section d(top.node("dynamometer"), "dynamometer", {"inertia_kgm2"});
+    d.read("inertia_kgm2", c.dynamometer_inertia_kgm2);
+  }
+  if (top.has("disturbance")) {
+    const Section d(top.node("disturbance"), "disturbance",
+                    {"rms_Nm", "bandwidth_Hz", "seed", "amplitude_Nm", "start_s"});
+    d.read("rms_Nm", c.plant.disturbance.rms_Nm);
+    d.read("bandwidth_Hz", c.plant.disturbance.bandwidth_Hz);
+    d.read("seed", c.plant.disturbance.seed);
+    d.read("amplitude_Nm", c.plant.disturbance.amplitude_Nm);
+    d.read("start_s", c.plant.disturbance.start_s);
+  }
+  if (top.has("encoder")) {
+    const Section e(top.node("encoder"), "encoder", {"counts_per_rev"});
+    e.read("counts_per_rev", c.plant.encoder_counts_per_rev);
+  }
+  if (top.has("sim")) {
+    const Section s(top.node("sim"), "sim", {"max_step_s", "noise_seed", "gravity_m_s2"});
+    s.read("max_step_s", c.plant.max_step_s);
+    s.read("noise_seed", c.plant.noise_seed);
+    s.read("gravity_m_s2", c.plant.gravity_m_s2);
+  }
+  if (top.has("servo")) {
+    read_servo(Section(top.node("servo"), "servo",
+                       {"rate_Hz", "calibration", "faults", "velocity_filter_s", "pid", "limits",
+                        "supervisor"}),
+               c.servo);
+  }
+  if (top.has("q_filter")) read_q_filter(top.node("q_filter"), "q_filter", c.servo.q_filter,
+                                         c.servo.q_prewarp_rad_s);
+  // One ADC and one encoder: the firmware sees the plant's settings.
+  c.servo.sensor.adc_bits = c.plant.sensor.adc_bits;
+  c.servo.sensor.adc_full_scale_V = static_cast<float>(c.plant.sensor.adc_full_scale_V);
+  c.servo.encoder.counts_per_rev = c.plant.encoder_counts_per_rev;
+  check_rig_config(c);
+  return c;
+}
+
+RigConfig load_rig_config(const std::string& path, const RigConfig& base) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_rig_config(text.str(), base);
+}
+
+ContinuousTf parse_q_choice(const std::string& choice) {
+  ContinuousTf tf;
+  double prewarp = 0.0;
+  if (choice == "off" || choice == "one") {
+    read_q_filter(YAML::Node(choice), "--q", tf, prewarp);
+    return tf;
+  }
+  std::ifstream in(choice);
+  if (!in) throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(choice + ": yaml: " + e.what());
+  }
+  if (root.IsMap() && root["q_filter"]) {
+    // A file from jtf design-q may carry more keys (gamma, sos, ...): only q_filter is read.
+    read_q_filter(root["q_filter"], choice + ": q_filter", tf, prewarp);
+  } else {
+    read_q_filter(root, choice, tf, prewarp);
+  }
+  return tf;
+}
+
+}  // namespace jtf::sim

@@ -1,0 +1,39 @@
+// The YAML configuration of a simulated rig: the plant (sim/) and the servo (firmware/).
+// A file names only what it changes; every other key keeps its default. An unknown key, a
+// value of the wrong type, a NaN/Inf or an out-of-range value throws ConfigError whose message
+// starts with the dotted key, e.g. "servo.pid.kp: must be finite and >= 0". See docs/config.md.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+#include "firmware/config.hpp"
+#include "sim/plant_config.hpp"
+
+namespace jtf::sim {
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct RigConfig {
+  PlantConfig plant;
+  ServoConfig servo;
+  // The dynamometer rig (disturbance and sensitivity experiments) replaces the load by the
+  // hydraulic motor's coupling: this inertia, no gravity.
+  double dynamometer_inertia_kgm2 = 0.05;
+};
+
+RigConfig default_rig_config();
+
+// Merges the YAML text over `base`; throws ConfigError. `base` is not modified.
+RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base);
+RigConfig load_rig_config(const std::string& path, const RigConfig& base);
+
+// --q: "off" (Q = 0), "one" (Q = 1) or a YAML file holding q_filter: {num, den} (what
+// jtf design-q writes) or a bare {num, den}. Throws ConfigError.
+ContinuousTf parse_q_choice(const std::string& choice);
+
+// Final checks of a merged config (plant and servo); throws ConfigError naming the key.
+void check_rig_config(const RigConfig& config);
+
+}  // namespace jtf::sim

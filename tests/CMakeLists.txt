@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+# One executable per area; each test is its own ctest entry.
+function(jtf_test name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+jtf_test(test_biquad jtf_firmware)
+jtf_test(test_firmware jtf_firmware)
+jtf_test(test_plant jtf_sim)
+jtf_test(test_rig_config jtf_rig)
+jtf_test(test_servo_sim jtf_hal_sim)
+jtf_test(test_experiments jtf_experiments)
+
+# The command line: exit codes and the JSON keys.
+add_test(NAME cli_rejects_bad_input
+  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DSRC=${CMAKE_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)

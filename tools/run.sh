@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The project's two commands:
+#   tools/run.sh demo   run the chapter's experiments on the simulated joint, print a table,
+#                       write CSVs and SVG plots under out/
+#   tools/run.sh test   build and run every test (ctest); non-zero exit on any failure
+# Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan)
+# Installs the Debian packages it needs when they are missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libyaml-cpp-dev libcli11-dev)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "installing: ${missing[*]}"
+    local sudo=""
+    [[ $(id -u) -eq 0 ]] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+  fi
+}
+
+build() {
+  local preset=${1:-host}
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$(nproc)"
+}
+
+cmd=${1:-test}
+case "$cmd" in
+  build) install_missing; build "${2:-host}" ;;
+  test)
+    install_missing
+    build host
+    ctest --preset host -j "$(nproc)"
+    ;;
+  asan)
+    install_missing
+    build host-asan
+    ctest --preset host-asan -j "$(nproc)"
+    ;;
+  demo)
+    install_missing
+    build host >/dev/null
+    build/host/bin/jtf demo --out out
+    ;;
+  bench)
+    install_missing
+    build host >/dev/null
+    build/host/bin/jtf_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+    ;;
+  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench" >&2; exit 2 ;;
+esac
