@@ -69,6 +69,21 @@ double warping_bound(const ContinuousTf& tf, double w, double rate_Hz) {
   return 1.5 * log_slope(tf, w) * wT * wT / 12.0;
 }
 
+// Float-coefficient bound against the exact Tustin image. A section's DC denominator
+// q_i = 1 + a1 + a2 lies on a float grid of 2^-24 (a1 in [-2, -1), a2 in [0.5, 1)), so it is held
+// to 2^-25 at best; once the overall gain is re-normalised the response-shape error this causes
+// is (dq/q_i)(1 - q_i/D_i(z)), at most 2 * 2^-25 / q_i where |D_i| >= q_i. The other roundings add
+// a few u = 2^-24 times modest sensitivities: 2e-5 covers them for the filters below.
+double float_bound(const BiquadCascade& q) {
+  double bound = 2e-5;
+  for (int i = 0; i < q.count; ++i) {
+    const double q_dc = 1.0 + static_cast<double>(q.section[i].a1) +
+                        static_cast<double>(q.section[i].a2);
+    bound += std::ldexp(1.0, -24) / q_dc;
+  }
+  return bound;
+}
+
 bool same(const BiquadCascade& a, const BiquadCascade& b) {
   if (a.count != b.count || std::memcmp(&a.gain, &b.gain, sizeof(float)) != 0) return false;
   return std::memcmp(a.section, b.section, sizeof(a.section)) == 0;
@@ -237,12 +252,15 @@ TEST(TustinDesign, FirstOrderHighPassHasZeroDcAndUnitHighFrequencyGain) {
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, kPi * rate, rate)), 1.0, 1e-6);  // z = -1
   for (double w : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-              1e-5);
+              float_bound(q));
   }
-  BiquadState state;  // a step decays as exp(-10 t): below 1e-6 after 2 s
+  // A step decays as exp(-10 t), to 2e-9 after 2 s. What remains is float rounding: about u per
+  // sample injected into s1 (|s1| ~ 1), amplified at DC by 1/(1 + a1) = 100: bound 2 u / (1 + a1).
+  BiquadState state;
   float y = 0.0f;
   for (int k = 0; k < 2000; ++k) y = biquad_cascade_step(q, state, 1.0f);
-  EXPECT_NEAR(static_cast<double>(y), 0.0, 1e-6);
+  const double rounding = 2.0 * std::ldexp(1.0, -24) / (1.0 + static_cast<double>(q.section[0].a1));
+  EXPECT_NEAR(static_cast<double>(y), 0.0, rounding + 2e-9);
 }
 
 TEST(TustinDesign, SecondOrderHighPassAndBandPass) {
@@ -259,42 +277,57 @@ TEST(TustinDesign, SecondOrderHighPassAndBandPass) {
   EXPECT_EQ(std::abs(biquad_cascade_response(bp, 0.0, rate)), 0.0);
   for (double w : {1.0, 5.0, 10.0, 20.0, 100.0, 1000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(hp, w, rate), tustin_image(high_pass, w, rate)),
-              1e-5);
+              float_bound(hp));
     EXPECT_LT(relative_error(biquad_cascade_response(bp, w, rate), tustin_image(band_pass, w, rate)),
-              1e-5);
+              float_bound(bp));
   }
 }
 
 TEST(TustinDesign, MixedOrdersAndOddDegree) {
   const double rate = 1000.0;
-  const Poly real_poles = multiply(multiply({1.0, 1.0}, {1.0, 2.0}), {1.0, 5.0});
+  const Poly real_poles = multiply(multiply({1.0, 10.0}, {1.0, 20.0}), {1.0, 50.0});
   const ContinuousTf cases[] = {
       // one zero, four poles (a complex pair and two real ones)
-      make_tf({1.0, 3.0}, multiply(multiply({1.0, 1.0}, {1.0, 2.0}), {1.0, 1.0, 4.0})),
+      make_tf({1.0, 30.0}, multiply(multiply({1.0, 10.0}, {1.0, 20.0}), {1.0, 10.0, 400.0})),
       // three real poles: a real pair and a first-order leftover section
-      make_tf({10.0}, real_poles),
+      make_tf({1e4}, real_poles),
       // three zeros over three poles, odd degree
-      make_tf(multiply(multiply({1.0, 3.0}, {1.0, 4.0}), {1.0, 6.0}), real_poles),
+      make_tf(multiply(multiply({1.0, 30.0}, {1.0, 40.0}), {1.0, 60.0}), real_poles),
       // a complex zero pair (notch at 50 rad/s) over a real pair and a first-order pole
       make_tf(multiply({1.0, 0.0, 2500.0}, {0.5}), multiply({1.0, 40.0, 2500.0}, {1.0, 80.0})),
+      // slow poles (1, 2, 5 rad/s at 1 kHz): poorly conditioned in float, still within the bound
+      make_tf({10.0}, multiply(multiply({1.0, 1.0}, {1.0, 2.0}), {1.0, 5.0})),
   };
-  const int expected_count[] = {2, 2, 2, 2};
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 5; ++i) {
     const ContinuousTf& tf = cases[i];
     const BiquadCascade q = design_ok(tf, rate);
-    EXPECT_EQ(q.count, expected_count[i]) << "case " << i;
+    EXPECT_EQ(q.count, 2) << "case " << i;
     const double dc = tf.num[tf.num_len - 1] / tf.den[tf.den_len - 1];
     EXPECT_NEAR(biquad_cascade_response(q, 0.0, rate).real(), dc, 1e-6 * std::abs(dc));
-    for (double w : {0.5, 3.0, 10.0, 49.0, 100.0, 1000.0}) {
+    // (Not next to the notch of case 3: there the relative error is the zero's position error
+    // over the distance to it, checked separately below.)
+    for (double w : {0.5, 3.0, 10.0, 30.0, 100.0, 1000.0}) {
       EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-                1e-4)
+                float_bound(q))
           << "case " << i << " w = " << w;
     }
   }
-  // The three-real-pole case has exactly one first-order section.
+  // Notch depth (case 3, zeros at +-50j). Its discrete image sits at w_n = 2 rate atan(50 / c)
+  // (c = 2 rate); float b1 moves the zero angle by ~ u / sin(w_n T) = 1.2e-6 rad, i.e. 1.2e-3 rad/s,
+  // so |H(w_n)| / |H(0)| ~ 2 * 50 * 1.2e-3 / 2500 = 5e-5. Bound used: 1e-3.
+  {
+    const BiquadCascade notch = design_ok(cases[3], rate);
+    const double w_n = 2.0 * rate * std::atan(50.0 / (2.0 * rate));
+    EXPECT_LT(std::abs(biquad_cascade_response(notch, w_n, rate)) /
+                  std::abs(biquad_cascade_response(notch, 0.0, rate)),
+              1e-3);
+  }
+  // Three real poles make exactly one first-order section (b2 = a2 = 0).
   const BiquadCascade q = design_ok(cases[1], rate);
   int first_order = 0;
-  for (int i = 0; i < q.count; ++i) first_order += q.section[i].a2 == 0.0f ? 1 : 0;
+  for (int i = 0; i < q.count; ++i) {
+    first_order += (q.section[i].a2 == 0.0f && q.section[i].b2 == 0.0f) ? 1 : 0;
+  }
   EXPECT_EQ(first_order, 1);
 }
 
@@ -340,7 +373,9 @@ BiquadCascade sentinel() {
   BiquadCascade q;
   q.count = 3;
   q.gain = 42.5f;
-  for (int i = 0; i < kMaxBiquads; ++i) q.section[i] = {0.5f + i, -0.25f, 0.125f, 0.0625f, -i};
+  for (int i = 0; i < kMaxBiquads; ++i) {
+    q.section[i] = {0.5f + static_cast<float>(i), -0.25f, 0.125f, 0.0625f, -static_cast<float>(i)};
+  }
   return q;
 }
 
@@ -405,7 +440,9 @@ TEST(TustinDesign, ErrorMessages) {
     ASSERT_NE(to_string(a), nullptr);
     EXPECT_GT(std::strlen(to_string(a)), 1u);
     for (E b : all) {
-      if (a != b) EXPECT_STRNE(to_string(a), to_string(b));
+      if (a != b) {
+        EXPECT_STRNE(to_string(a), to_string(b));
+      }
     }
   }
   EXPECT_NE(std::strstr(to_string(E::kUnstable), "Q must be stable"), nullptr);
@@ -446,7 +483,9 @@ TEST(BiquadCascade, SettleOnSlowPolesAtHighRate) {
   double y = 0.0;
   for (int k = 0; k < 20000; ++k) {
     y = static_cast<double>(biquad_cascade_step(q, state, 1.0f));
-    if (k < 10) ASSERT_NEAR(y, expected, 1e-5 * expected) << "sample " << k;
+    if (k < 10) {
+      ASSERT_NEAR(y, expected, 1e-5 * expected) << "sample " << k;
+    }
   }
   const double q_dc = 1.0 + static_cast<double>(q.section[0].a1) +
                       static_cast<double>(q.section[0].a2);
