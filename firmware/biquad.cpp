@@ -132,7 +132,7 @@ int make_factors(const Roots& roots, Factor* factors) {
   for (int i = 0; i < roots.pair_count; ++i) {
     factors[count++] = {{1.0, -2.0 * roots.pair[i].real(), std::norm(roots.pair[i])}, 2};
   }
-  double sorted[kMaxFilterOrder];
+  double sorted[kMaxFilterOrder] = {};
   const int n = roots.real_count;
   for (int i = 0; i < n; ++i) {  // insertion sort, at most 8 x 8 steps
     int j = i;

@@ -1,2 +1,108 @@
+// The chapter's experiments on the simulated joint, against theory (section 7).
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+
+#include <cmath>
+#include <complex>
+
+#include "sim/experiments.hpp"
+#include "sim/rig_config.hpp"
+
+namespace {
+
+using namespace jtf::sim;
+using cplx = std::complex<double>;
+
+cplx polyval(const std::vector<double>& p, cplx s) {
+  cplx y = 0.0;
+  for (double c : p) y = y * s + c;
+  return y;
+}
+
+RigConfig with_q(const std::string& q) {
+  RigConfig rig = default_rig_config();
+  rig.servo.q_filter = parse_q_choice(q);
+  return rig;
+}
+
+double db(double x) { return 20.0 * std::log10(x); }
+
+// eq. 27: adding JTF multiplies the disturbance sensitivity by chi = H Q - 1 (G_JTF = chi G).
+TEST(Sensitivity, QOneOverQZeroIsHMinusOneWithinOneDb) {
+  ExperimentOptions o;
+  o.freqs_rad_s = {1.0, 5.0, 10.0};
+  const ExperimentResult off = run_experiment("sensitivity", with_q("off"), o);
+  const ExperimentResult one = run_experiment("sensitivity", with_q("one"), o);
+  ASSERT_EQ(off.magnitude_rad_per_Nm.size(), 3u);
+  EXPECT_EQ(off.faults, 0);
+  EXPECT_EQ(one.faults, 0);
+  const ActuatorConfig h;
+  const double issue_dB[] = {-22.1, -9.5, -3.5};  // the values quoted for the default H
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double w = o.freqs_rad_s[i];
+    const cplx s(0.0, w);
+    const double theory_dB = db(std::abs(polyval(h.num, s) / polyval(h.den, s) - 1.0));
+    EXPECT_NEAR(theory_dB, issue_dB[i], 0.1) << "w = " << w;
+    const double measured_dB = db(one.magnitude_rad_per_Nm[i] / off.magnitude_rad_per_Nm[i]);
+    EXPECT_NEAR(measured_dB, theory_dB, 1.0) << "w = " << w;
+  }
+}
+
+// Without JTF, theta / tau_J = -1 / (J s^2 + b s + H(s) C(s)) for the rotor (J, b) under the PID
+// C(s) = kp + ki / s + kd s / (tau_v s + 1) (derivative on the filtered measured velocity).
+// Coulomb friction, sampling and quantisation are left out of this linear model: 1 dB.
+TEST(Sensitivity, WithoutJtfMatchesTheLinearServoModel) {
+  ExperimentOptions o;
+  o.freqs_rad_s = {2.0, 8.0};
+  const RigConfig rig = with_q("off");
+  const ExperimentResult off = run_experiment("sensitivity", rig, o);
+  const double J = rig.plant.rotor.inertia_kgm2, b = rig.plant.rotor.viscous_Nms_per_rad;
+  const auto& pid = rig.servo.pid;
+  const double tau_v = rig.servo.encoder.velocity_filter_s;
+  for (std::size_t i = 0; i < o.freqs_rad_s.size(); ++i) {
+    const cplx s(0.0, o.freqs_rad_s[i]);
+    const cplx H = polyval(rig.plant.actuator.num, s) / polyval(rig.plant.actuator.den, s);
+    const cplx C = static_cast<double>(pid.kp) + static_cast<double>(pid.ki) / s +
+                   static_cast<double>(pid.kd) * s / (tau_v * s + 1.0);
+    const double theory = 1.0 / std::abs(J * s * s + b * s + H * C);
+    EXPECT_NEAR(db(off.magnitude_rad_per_Nm[i]), db(theory), 1.0) << "w = " << s.imag();
+  }
+}
+
+// Fig. 12: with JTF the link's gravity and inertia are compensated through tau_J; the residual
+// is (H - 1) tau_J, |H - 1| ~ 0.08 at the trajectory's pi/3 rad/s. The issue's bound: 0.2.
+TEST(Payload, JtfCutsTheTrackingErrorToAtMostOneFifth) {
+  const ExperimentResult off = run_experiment("payload", with_q("off"), {});
+  const ExperimentResult one = run_experiment("payload", with_q("one"), {});
+  EXPECT_EQ(off.faults, 0);
+  EXPECT_EQ(one.faults, 0);
+  EXPECT_GT(off.rms_error_rad, 0.01);  // the link really loads the joint without JTF
+  EXPECT_LE(one.rms_error_rad, 0.2 * off.rms_error_rad)
+      << "off " << off.rms_error_rad << " one " << one.rms_error_rad;
+}
+
+// Figs 10-11: the random dynamometer torque is band-limited to 2 Hz, where |H - 1| < 0.7, so
+// Q = 1 lowers the RMS tracking error; the same seed gives the same run.
+TEST(Disturbance, JtfLowersTheErrorAndRunsAreDeterministic) {
+  ExperimentOptions o;
+  o.seconds = 10.0;
+  o.seed = 3;
+  const ExperimentResult off = run_experiment("disturbance", with_q("off"), o);
+  const ExperimentResult one = run_experiment("disturbance", with_q("one"), o);
+  const ExperimentResult again = run_experiment("disturbance", with_q("one"), o);
+  EXPECT_LT(one.rms_error_rad, off.rms_error_rad);
+  EXPECT_GT(off.rms_tau_joint_Nm, 5.0);  // the dynamometer is really pushing (10 N·m RMS)
+  EXPECT_EQ(to_json(one), to_json(again));
+  EXPECT_EQ(one.ticks, 100000u + static_cast<unsigned>(default_rig_config().servo.sensor.autozero_samples));
+}
+
+TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {
+  EXPECT_THROW(run_experiment("nonsense", default_rig_config(), {}), ConfigError);
+  ExperimentOptions o;
+  o.seconds = -1.0;
+  EXPECT_THROW(run_experiment("payload", default_rig_config(), o), ConfigError);
+  o.seconds = 0.0;
+  o.freqs_rad_s = {-1.0};
+  EXPECT_THROW(run_experiment("sensitivity", default_rig_config(), o), ConfigError);
+}
+
+}  // namespace

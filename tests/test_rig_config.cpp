@@ -1,2 +1,102 @@
+// The YAML rig configuration: defaults, partial files, and rejections that name the key.
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+
+#include <cstdio>
+#include <fstream>
+
+#include "sim/rig_config.hpp"
+
+namespace {
+
+using namespace jtf::sim;
+
+RigConfig parse(const std::string& text) { return parse_rig_config(text, default_rig_config()); }
+
+// The message starts with the key, then ": ".
+void expect_error(const std::string& text, const std::string& key) {
+  try {
+    parse(text);
+    FAIL() << "accepted: " << text;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+  }
+}
+
+TEST(RigConfig, DefaultsAreTheChaptersRig) {
+  const RigConfig c = parse("");
+  EXPECT_EQ(c.plant.actuator.num, (std::vector<double>{-5.014, 578.0}));
+  EXPECT_EQ(c.plant.actuator.den, (std::vector<double>{1.0, 35.59, 604.0}));
+  EXPECT_EQ(c.plant.sensor.stiffness_Nm_per_rad, 2.4e5);
+  EXPECT_EQ(c.plant.load.mass_kg, 7.2);
+  EXPECT_EQ(c.servo.q_filter.num[0], 1.0);  // Q = 1
+}
+
+TEST(RigConfig, AFileNamesOnlyWhatItChanges) {
+  const RigConfig c = parse(
+      "servo: {rate_Hz: 2000, pid: {kp: 30}}\n"
+      "load: {mass_kg: 3.5}\n"
+      "disturbance: {rms_Nm: 4, bandwidth_Hz: 1.5, seed: 9}\n"
+      "sensor: {stiffness_Nm_per_rad: 2.7e5}\n");
+  EXPECT_EQ(c.servo.rate_Hz, 2000.0f);
+  EXPECT_EQ(c.servo.pid.kp, 30.0f);
+  EXPECT_EQ(c.servo.pid.ki, RigConfig{}.servo.pid.ki);  // untouched
+  EXPECT_EQ(c.plant.load.mass_kg, 3.5);
+  EXPECT_EQ(c.plant.load.com_m, RigConfig{}.plant.load.com_m);
+  EXPECT_EQ(c.plant.disturbance.seed, 9u);
+  EXPECT_EQ(c.plant.sensor.stiffness_Nm_per_rad, 2.7e5);
+}
+
+TEST(RigConfig, QFilterAcceptsOffOneAndATransferFunction) {
+  EXPECT_EQ(parse("q_filter: off").servo.q_filter.num[0], 0.0);
+  EXPECT_EQ(parse("q_filter: one").servo.q_filter.num[0], 1.0);
+  const RigConfig c = parse("q_filter: {num: [100], den: [1, 100]}");
+  EXPECT_EQ(c.servo.q_filter.den_len, 2);
+  EXPECT_EQ(c.servo.q_filter.den[1], 100.0);
+}
+
+TEST(RigConfig, UnknownKeysAreErrorsNamingTheKey) {
+  expect_error("servo: {pid: {kq: 3}}", "servo.pid.kq");
+  expect_error("actuatr: {num: [1]}", "actuatr");
+  expect_error("load: {mass: 3}", "load.mass");
+}
+
+TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
+  expect_error("servo: {pid: {kp: .nan}}", "servo.pid.kp");
+  expect_error("servo: {pid: {kp: fast}}", "servo.pid.kp");
+  expect_error("servo: {pid: {kd: -1}}", "servo.pid.kd");
+  expect_error("servo: {rate_Hz: 1e6}", "servo.rate_Hz");
+  expect_error("load: {inertia_kgm2: 0}", "load.inertia_kgm2");
+  expect_error("sensor: {stiffness_Nm_per_rad: .inf}", "sensor.stiffness_Nm_per_rad");
+  expect_error("actuator: {den: [1, -35.59, 604]}", "actuator.den");
+  expect_error("q_filter: {num: [1], den: [1, -2]}", "q_filter");
+  expect_error("q_filter: {num: [1, 0, 0], den: [1, 2]}", "q_filter");
+  expect_error("q_filter: sometimes", "q_filter");
+  expect_error("disturbance: {seed: 1.5}", "disturbance.seed");
+  expect_error("sensor: {gauge_gain_error: [0, 0, 0]}", "sensor.gauge_gain_error");
+  expect_error("servo: {supervisor: {safe_reaction: panic}}", "servo.supervisor.safe_reaction");
+  expect_error("servo: {calibration: {sensor_gain_Nm_per_V: 0}}",
+               "servo.calibration.sensor_gain_Nm_per_V");
+}
+
+TEST(RigConfig, CorruptYamlIsAnError) {
+  EXPECT_THROW(parse("servo: {pid: [1, 2"), ConfigError);
+  EXPECT_THROW(parse("- just\n- a list\n"), ConfigError);
+}
+
+TEST(RigConfig, RejectionLeavesTheBaseUnchanged) {
+  const RigConfig base = default_rig_config();
+  EXPECT_THROW(parse_rig_config("servo: {pid: {kp: 1, kd: -2}}", base), ConfigError);
+  EXPECT_EQ(base.servo.pid.kp, RigConfig{}.servo.pid.kp);
+}
+
+TEST(RigConfig, QChoiceReadsADesignQFile) {
+  const std::string path = ::testing::TempDir() + "/q.yaml";
+  std::ofstream(path) << "gamma: 0.238\nq_filter: {num: [2, 10], den: [1, 10]}\n";
+  const jtf::ContinuousTf q = parse_q_choice(path);
+  EXPECT_EQ(q.num_len, 2);
+  EXPECT_EQ(q.num[0], 2.0);
+  EXPECT_THROW(parse_q_choice("no-such-file.yaml"), ConfigError);
+  std::remove(path.c_str());
+}
+
+}  // namespace
