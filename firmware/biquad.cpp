@@ -16,8 +16,8 @@
 
 #include <cmath>
 
-// Eigen's blocked Householder path (instantiated, never run for n <= 8) trips GCC 12's
-// -Wmaybe-uninitialized inside Eigen itself; silence it for Eigen's code only.
+// Eigen's blocked Householder code (instantiated, never run for n <= 8) trips GCC 12's
+// -Wmaybe-uninitialized inside Eigen's own headers; silence that for Eigen only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Eigenvalues>
@@ -71,10 +71,10 @@ Complex evaluate(const double* c, int len, Complex s, Complex* derivative = null
   return value;
 }
 
-// Newton steps on the unscaled polynomial, kept only while they reduce |p(root)|.
+// Newton steps on the unscaled polynomial.
 Complex polish(const double* c, int degree, Complex root) {
   Complex slope;
-  Complex value = evaluate(c, degree + 1, root, &slope);
+  Complex value = evaluate(c, degree + 1, root, &slope);  // kept while |p(root)| decreases
   for (int step = 0; step < kNewtonPolishSteps && value != 0.0 && slope != 0.0; ++step) {
     const Complex next = root - value / slope;
     Complex next_slope;
@@ -161,14 +161,11 @@ double section_scale(const Factor& num, const Factor& den) {
 // and divided by `divisor`.
 Discrete bilinear(const Factor& p, int order, double c, double divisor) {
   const double cc = c * c;
-  Discrete d;
-  if (order == 2) {
-    d = {{p.c[0] * cc + p.c[1] * c + p.c[2], 2.0 * (p.c[2] - p.c[0] * cc),
-          p.c[0] * cc - p.c[1] * c + p.c[2]},
-         4.0 * p.c[2], 4.0 * p.c[0] * cc};
-  } else {
-    d = {{p.c[1] * c + p.c[2], p.c[2] - p.c[1] * c, 0.0}, 2.0 * p.c[2], 2.0 * p.c[1] * c};
-  }
+  Discrete d = order == 2 ? Discrete{{p.c[0] * cc + p.c[1] * c + p.c[2], 2.0 * (p.c[2] - p.c[0] * cc),
+                                        p.c[0] * cc - p.c[1] * c + p.c[2]},
+                                       4.0 * p.c[2], 4.0 * p.c[0] * cc}
+                          : Discrete{{p.c[1] * c + p.c[2], p.c[2] - p.c[1] * c, 0.0}, 2.0 * p.c[2],
+                                     2.0 * p.c[1] * c};
   for (double& value : d.coef) value /= divisor;
   d.at_plus_one /= divisor;
   d.at_minus_one /= divisor;
@@ -201,8 +198,7 @@ double section_gain_at(const Biquad& q, double sign) {
 
 float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x) {
   float signal = x;
-  const int count = clamped_count(filter.count);
-  for (int i = 0; i < count; ++i) {  // transposed direct form II
+  for (int i = 0; i < clamped_count(filter.count); ++i) {  // transposed direct form II
     const Biquad& q = filter.section[i];
     const float y = q.b0 * signal + state.s1[i];
     state.s1[i] = q.b1 * signal - q.a1 * y + state.s2[i];
@@ -213,33 +209,26 @@ float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float
 }
 
 void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, float x) {
-  double input = static_cast<double>(x);
-  const int count = clamped_count(filter.count);
-  for (int i = 0; i < count; ++i) {  // fixed point of the recursion for a constant input
+  const auto d = [](float v) { return static_cast<double>(v); };
+  double input = d(x);  // the sections see x itself: the gain is applied at the output
+  for (int i = 0; i < clamped_count(filter.count); ++i) {  // fixed point for a constant input
     const Biquad& q = filter.section[i];
     const double output = section_gain_at(q, 1.0) * input;
-    const double s2 = static_cast<double>(q.b2) * input - static_cast<double>(q.a2) * output;
-    const double s1 = static_cast<double>(q.b1) * input - static_cast<double>(q.a1) * output + s2;
-    state.s1[i] = static_cast<float>(s1);
+    const double s2 = d(q.b2) * input - d(q.a2) * output;
     state.s2[i] = static_cast<float>(s2);
+    state.s1[i] = static_cast<float>(d(q.b1) * input - d(q.a1) * output + s2);
     input = output;
   }
 }
 
 std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double w_rad_s,
                                              double rate_Hz) {
-  const Complex z_inv = std::exp(Complex(0.0, -w_rad_s / rate_Hz));
-  Complex response = static_cast<double>(filter.gain);
-  const int count = clamped_count(filter.count);
-  for (int i = 0; i < count; ++i) {
+  const Complex z1 = std::exp(Complex(0.0, -w_rad_s / rate_Hz));  // z^-1
+  const auto d = [](float v) { return static_cast<double>(v); };
+  Complex response = d(filter.gain);
+  for (int i = 0; i < clamped_count(filter.count); ++i) {
     const Biquad& q = filter.section[i];
-    const double b[3] = {static_cast<double>(q.b0), static_cast<double>(q.b1),
-                         static_cast<double>(q.b2)};
-    const double a[3] = {1.0, static_cast<double>(q.a1), static_cast<double>(q.a2)};
-    // Polynomials in z^-1, lowest power first: evaluate() takes highest first, so reverse.
-    const double b_rev[3] = {b[2], b[1], b[0]};
-    const double a_rev[3] = {a[2], a[1], a[0]};
-    response *= evaluate(b_rev, 3, z_inv) / evaluate(a_rev, 3, z_inv);
+    response *= (d(q.b0) + z1 * (d(q.b1) + z1 * d(q.b2))) / (1.0 + z1 * (d(q.a1) + z1 * d(q.a2)));
   }
   return response;
 }
@@ -264,19 +253,18 @@ std::complex<double> continuous_response(const ContinuousTf& tf, std::complex<do
 }
 
 const char* to_string(FilterDesignError error) {
+  using E = FilterDesignError;
   switch (error) {
-    case FilterDesignError::kOk: return "ok";
-    case FilterDesignError::kEmpty: return "numerator or denominator has no coefficient";
-    case FilterDesignError::kNotFinite: return "a coefficient or a designed value is NaN or infinite";
-    case FilterDesignError::kLeadingZero: return "denominator's leading coefficient is zero";
-    case FilterDesignError::kImproper: return "numerator degree exceeds denominator degree (improper)";
-    case FilterDesignError::kTooHighOrder: return "filter order above 8";
-    case FilterDesignError::kUnstable:
-      return "denominator has a pole with non-negative real part (Q must be stable)";
-    case FilterDesignError::kBadRate: return "sample rate is not finite and positive";
-    case FilterDesignError::kBadPrewarp:
-      return "pre-warp frequency is negative, not finite, or at or above Nyquist";
-    case FilterDesignError::kRootFindingFailed: return "polynomial root finding did not converge";
+    case E::kOk: return "ok";
+    case E::kEmpty: return "numerator or denominator has no coefficient";
+    case E::kNotFinite: return "a coefficient or a designed value is NaN or infinite";
+    case E::kLeadingZero: return "denominator's leading coefficient is zero";
+    case E::kImproper: return "numerator degree exceeds denominator degree (improper)";
+    case E::kTooHighOrder: return "filter order above 8";
+    case E::kUnstable: return "denominator has a pole with non-negative real part (Q must be stable)";
+    case E::kBadRate: return "sample rate is not finite and positive";
+    case E::kBadPrewarp: return "pre-warp frequency is negative, not finite, or at/above Nyquist";
+    case E::kRootFindingFailed: return "polynomial root finding did not converge";
   }
   return "unknown filter design error";
 }
@@ -303,7 +291,9 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
 
   // Poles. Hurwitz's necessary condition (all coefficients of one sign, none zero) rejects poles
   // at s = 0 and purely imaginary pairs exactly; the roots then give the general test.
-  for (int k = 1; k <= den_degree; ++k) if (!(den[k] / den[0] > 0.0)) return E::kUnstable;
+  for (int k = 1; k <= den_degree; ++k) {
+    if (den[k] == 0.0 || std::signbit(den[k]) != std::signbit(den[0])) return E::kUnstable;
+  }
   Roots poles;
   if (!find_roots(den, den_degree, poles)) return E::kRootFindingFailed;
   for (int i = 0; i < poles.real_count; ++i) if (!(poles.real[i] < 0.0)) return E::kUnstable;
@@ -354,8 +344,7 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     const Discrete d = bilinear(den_factors[i], order, c, 1.0);
     const Discrete a = bilinear(den_factors[i], order, c, d.coef[0]);  // a0 = 1
     const Discrete b = bilinear(section_num[i], order, c, d.coef[0] / scale);
-    float a_float[3];
-    float b_float[3];
+    float a_float[3], b_float[3];
     round_to_float(a, order, a_float);
     round_to_float(b, order, b_float);
     result.section[i] = {b_float[0], b_float[1], b_float[2], a_float[1], a_float[2]};
@@ -371,12 +360,10 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   }
   result.gain = static_cast<float>(gain);
   bool finite = std::isfinite(result.gain);
-  for (int i = 0; i < count; ++i) {
-    const Biquad& q = result.section[i];
-    finite = finite && std::isfinite(q.b0) && std::isfinite(q.b1) && std::isfinite(q.b2) &&
-             std::isfinite(q.a1) && std::isfinite(q.a2);
+  for (const Biquad& q : result.section) {
+    for (float v : {q.b0, q.b1, q.b2, q.a1, q.a2}) finite = finite && std::isfinite(v);
   }
-  if (!finite) return E::kNotFinite;
+  if (!finite) return E::kNotFinite;  // e.g. a gain beyond float range
   out = result;
   return E::kOk;
 }

@@ -66,13 +66,23 @@ void Plant::step(double h_s) {
   const LoadConfig& load = config_.load;
   tau_d_ = disturbance_.next(time_s_);
   // Nonlinear torques, held over the sub-step.
-  const double coulomb =
-      rotor.coulomb_Nm * std::tanh(omega_rotor_rad_s() / rotor.coulomb_velocity_rad_s);
-  const double gravity = load.mass_kg * config_.gravity_m_s2 * load.com_m *
-                         std::sin(theta_load_rad());
-  u_ << tau_Md_, rotor.clamped ? 0.0 : -coulomb, -gravity + tau_d_;
-  x_next_.noalias() = discrete_.Ad * x_;
-  x_next_.noalias() += discrete_.Bd * u_;
+  // Coulomb friction smoothed through zero: F_c w / sqrt(w^2 + v_s^2) (slope F_c / v_s at 0).
+  const double w = omega_rotor_rad_s(), vs = rotor.coulomb_velocity_rad_s;
+  const double coulomb = rotor.coulomb_Nm * w / std::sqrt(w * w + vs * vs);
+  const double gravity_lever = load.mass_kg * config_.gravity_m_s2 * load.com_m;
+  const double gravity = gravity_lever != 0.0 ? gravity_lever * std::sin(theta_load_rad()) : 0.0;
+  const double u[3] = {tau_Md_, rotor.clamped ? 0.0 : -coulomb, -gravity + tau_d_};
+  // x <- Ad x + Bd u, written out: at n = 6 this beats a general matrix-vector product.
+  const Eigen::Index n = x_.size();
+  const double* ad = discrete_.Ad.data();  // column-major
+  const double* bd = discrete_.Bd.data();
+  double* next = x_next_.data();
+  for (Eigen::Index i = 0; i < n; ++i) next[i] = bd[i] * u[0] + bd[n + i] * u[1] + bd[2 * n + i] * u[2];
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double xj = x_(j);
+    const double* column = ad + j * n;
+    for (Eigen::Index i = 0; i < n; ++i) next[i] += column[i] * xj;
+  }
   x_.swap(x_next_);
   time_s_ += h_s;
 }

@@ -3,6 +3,7 @@
 // disturbance torque:
 //   tau_M   = H(s) tau_Md                              (actuator, state space)
 //   J w_r'  = tau_M - b(w_r) - tau_s                   (rotor, eq. 5 with n = 1)
+//   b(w)    = b_v w + F_c w / sqrt(w^2 + v_s^2)        (viscous + Coulomb, smooth at 0)
 //   tau_s   = k_z (th_r - th_L) + c_z (w_r - w_L)      (sensor)
 //   I_L w_L' = tau_s - m g l sin(th_L) + tau_d         (load)
 // The linear part is discretised exactly (matrix exponential, zero-order hold), so the kHz
@@ -55,7 +56,6 @@ class Plant {
   Discrete discrete_;
   double prepared_h_ = -1.0;
   Eigen::VectorXd x_, x_next_;
-  Eigen::Vector3d u_;
   double tau_Md_ = 0.0, tau_d_ = 0.0, time_s_ = 0.0;
   Bridge bridge_;
   Disturbance disturbance_;

@@ -18,7 +18,7 @@ struct ActuatorConfig {
 struct RotorConfig {
   double inertia_kgm2 = 1.0;            // direct-drive rotor
   double viscous_Nms_per_rad = 8.0;     // bearing friction b(theta'): viscous part
-  double coulomb_Nm = 0.1;              // Coulomb part, smoothed: F_c tanh(omega / v_s)
+  double coulomb_Nm = 0.1;              // Coulomb part, smoothed: F_c w / sqrt(w^2 + v_s^2)
   double coulomb_velocity_rad_s = 0.01; // v_s
   bool clamped = false;                 // rotor held in a bracket (sensor test rigs)
 };

@@ -7,9 +7,9 @@
 //    that, the factor covering the next term of the series).
 //  * Float coefficients: every coefficient is rounded to float (unit round-off u = 2^-24), which
 //    moves the response by a few u times the section's sensitivity; for well-placed poles this is
-//    <= 1e-5. Against the exact Tustin image (no warping error) we use 1e-5 ... 1e-4, stated
-//    per test. Poles very close to z = 1 (e.g. 25 rad/s at 10 kHz) are a special case handled
-//    in the actuator test.
+//    <= 3e-5 (stated per test). Poles close to z = 1 (slow poles at a high rate, e.g. 25 rad/s at
+//    10 kHz) are dominated by the float grid of 1 + a1 + a2: see float_bound() and the actuator
+//    test.
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -160,15 +160,18 @@ TEST(TustinDesign, ActuatorModelAt10kHzMatchesContinuous) {
   // 5e-3 relative in the worst case. With the DC gain re-normalised, the response-shape error
   // is (dq / q_dc) (1 - q_dc / D(z)) to first order, and |D(z)| >= q_dc here (zeta = 0.72 >
   // 1/sqrt 2, so |den(jw)| grows with w), hence <= 2 |dq| / q_dc. We measure dq from the float
-  // coefficients and add 1e-4 for the remaining (numerator, a1) terms, which are O(u / (w T)).
+  // coefficients and add 1e-4 for the remaining terms: the a1 term u |a1| |1 - 1/z| / |D(z)| is
+  // <= 4e-5 here (largest at the resonance, |1 - 1/z| = 2.5e-3, |D| ~ 1.4 q_dc), the numerator's
+  // is smaller (its coefficients are not near 1). So a flat 1e-3 cannot be guaranteed at 10 kHz
+  // with float coefficients (measured: 1.9e-3 near 30 rad/s); see the 2 kHz test for 1e-3.
   const double c = 2.0 * rate;
   const double q_exact = 4.0 * 604.0 / (c * c + 35.59 * c + 604.0);
   const double q_float = 1.0 + static_cast<double>(q.section[0].a1) +
                          static_cast<double>(q.section[0].a2);
-  const double dq = std::abs(q_float - q_exact) / q_exact;
-  EXPECT_LT(dq, std::ldexp(1.0, -25) / q_exact * 1.01);  // the best the float grid allows
+  const double dq_relative = std::abs(q_float - q_exact) / q_exact;
+  EXPECT_LT(dq_relative, std::ldexp(1.0, -25) / q_exact * 1.01);  // the best the float grid allows
   for (double w = 1.0; w <= 100.0; w += 1.0) {
-    const double tolerance = warping_bound(tf, w, rate) + 2.0 * dq + 1e-4;
+    const double tolerance = warping_bound(tf, w, rate) + 2.0 * dq_relative + 1e-4;
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
                              continuous_response(tf, Complex(0.0, w))),
               tolerance)
@@ -177,14 +180,16 @@ TEST(TustinDesign, ActuatorModelAt10kHzMatchesContinuous) {
 }
 
 TEST(TustinDesign, ActuatorModelAt2kHzMatchesContinuousWithin1e3) {
-  // At 2 kHz q_dc = 6e-4, so the float bound 2^-24 / q_dc = 1e-4, and the warping bound at
-  // 100 rad/s is 1.5 * |d ln H/d ln w| (0.05)^2 / 12 < 7e-4: the total stays below 1e-3.
+  // The float bound grows as rate^2 (q_dc = 4 * 604 / c^2) and the warping bound falls as
+  // 1/rate^2; near 2 kHz their sum is smallest. There q_dc = 1.5e-4 (float bound 4.2e-4) and the
+  // warping bound at 100 rad/s is 1.5 |d ln H/d ln w| (0.05)^2 / 12 ~ 5e-4: the worst-case total
+  // stays below 1e-3 over 0..100 rad/s, which is what the 1e-3 requirement needs.
   const double rate = 2000.0;
   const ContinuousTf tf = make_tf({-5.014, 578.0}, {1.0, 35.59, 604.0});
   const BiquadCascade q = design_ok(tf, rate);
   for (double w = 1.0; w <= 100.0; w += 1.0) {
-    const double tolerance = warping_bound(tf, w, rate) + 1e-4;
-    ASSERT_LT(tolerance, 1e-3);
+    const double tolerance = warping_bound(tf, w, rate) + float_bound(q);
+    ASSERT_LT(tolerance, 1e-3) << "w = " << w;
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
                              continuous_response(tf, Complex(0.0, w))),
               tolerance)
@@ -204,17 +209,17 @@ TEST(TustinDesign, EighthOrderButterworthDecomposesIntoFourSections) {
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, 0.0, rate)), 1.0, 1e-6);
   // Exact Tustin image: only float rounding remains. The most resonant section (zeta = 0.195)
   // has poles at |z| = 0.94, sensitivity ~ 1/(1 - |z|) = 17 per coefficient: 5 u * 17 * 4
-  // sections < 3e-5; we use 1e-4.
+  // sections = 2e-5; we use 3e-5. (Here every q_dc is ~0.08, so float_bound adds nothing.)
   for (double w : {1.0, 10.0, 50.0, 100.0, 200.0, 300.0, 314.0, 400.0, 600.0, 1000.0, 2000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-              1e-4)
+              3e-5)
         << "w = " << w;
   }
-  // Against the continuous response itself: warping bound plus the same 1e-4.
+  // Against the continuous response itself: warping bound plus the same 3e-5.
   for (double w : {1.0, 10.0, 30.0, 60.0, 100.0, 150.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
                              continuous_response(tf, Complex(0.0, w))),
-              warping_bound(tf, w, rate) + 1e-4)
+              warping_bound(tf, w, rate) + 3e-5)
         << "w = " << w;
   }
 }
@@ -222,7 +227,7 @@ TEST(TustinDesign, EighthOrderButterworthDecomposesIntoFourSections) {
 TEST(TustinDesign, EighthOrderButterworthPrewarpedHasMinus3dBAtCutoff) {
   const double wc = 2.0 * kPi * 50.0, rate = 1000.0;
   const BiquadCascade q = design_ok(butterworth8(wc), rate, wc);
-  EXPECT_NEAR(std::abs(biquad_cascade_response(q, wc, rate)), 1.0 / std::sqrt(2.0), 1e-4);
+  EXPECT_NEAR(std::abs(biquad_cascade_response(q, wc, rate)), 1.0 / std::sqrt(2.0), 3e-5);
 }
 
 TEST(TustinDesign, EighthOrderButterworthStepResponseSettlesToDcGain) {
