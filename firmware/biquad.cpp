@@ -1,19 +1,19 @@
-// Biquad cascade runtime and its Tustin design from num(s)/den(s). This realises the JTF filter
-// Q(s) of eq. 26 of the reference chapter as a discrete cascade, via the bilinear (Tustin) map
+// Biquad cascade runtime and its Tustin design from num(s)/den(s): the JTF filter Q(s) of eq. 26
+// of the reference chapter, realised as a discrete cascade through the bilinear (Tustin) map
 //   s = c (z - 1) / (z + 1),  c = 2 rate_Hz,  or  c = w_p / tan(w_p / (2 rate_Hz)) (pre-warped).
-// Design steps: validate, factor num and den in the s-plane (companion-matrix eigenvalues in
-// double, fixed-size Eigen storage, no heap), group the roots into monic first/second-order
-// factors, map each section on its own, round to float, and put the overall gain in `gain`.
-//
+// Design: validate; factor num and den in the s-plane (companion-matrix eigenvalues in double,
+// fixed-size Eigen storage, no heap); group roots into monic first/second-order factors; map each
+// section on its own; round to float; put the overall gain in `gain`.
 // Conventions:
 //  * The cascade gain is applied at the OUTPUT: y = gain * section[n-1](...section[0](x)).
-//  * Each section is scaled to unit gain at a well-defined point (DC, else high frequency, else
-//    its resonance), so that signals inside the cascade stay near the input's size.
-//  * After rounding to float, `gain` is re-computed from the float coefficients so that the
-//    discrete gain at z = 1 equals num(0)/den(0) (or, when num(0) = 0 and the degrees are equal,
-//    the gain at z = -1 equals the continuous high-frequency gain num[0]/den[0]).
+//  * Each section is scaled to unit gain at DC (else at high frequency, else at its resonance) so
+//    that signals inside the cascade stay near the input's size.
+//  * `gain` is computed from the float coefficients so that the discrete gain at z = 1 equals
+//    num(0)/den(0); when num(0) = 0 and the degrees are equal, the gain at z = -1 equals the
+//    continuous high-frequency gain num[0]/den[0] instead.
 #include "firmware/biquad.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 // Eigen's blocked Householder code (instantiated, never run for n <= 8) trips GCC 12's
@@ -31,10 +31,13 @@ using CompanionMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFilterOrder, kMaxFilterOrder>;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kStabilityMargin = 1e-9;  // a pole is stable if Re p < -margin |p|
+constexpr double kStabilityMargin = 1e-9;  // a complex pole is stable if Re p < -margin |p|
 constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue solve
 
-// Roots of a real polynomial: real ones, and one member of each complex-conjugate pair.
+double d(float v) { return static_cast<double>(v); }
+int clamped_count(int count) { return std::clamp(count, 0, kMaxBiquads); }
+
+// Roots of a real polynomial: the real ones, and one member of each complex-conjugate pair.
 struct Roots {
   double real[kMaxFilterOrder] = {};
   int real_count = 0;
@@ -42,27 +45,22 @@ struct Roots {
   int pair_count = 0;
 };
 
-// A monic factor c[0] s^2 + c[1] s + c[2]: order 2 has c[0] = 1, order 1 has c = {0, 1, -r},
-// order 0 is the constant 1.
+// Monic factor c[0] s^2 + c[1] s + c[2]: order 2 has c[0] = 1; order 1 is {0, 1, -r}; order 0 is 1.
 struct Factor {
   double c[3] = {0.0, 0.0, 1.0};
   int order = 0;
 };
 
-// A polynomial in z^-1 (coef[0] + coef[1] z^-1 + coef[2] z^-2) and its exact values at z = +-1.
+// coef[0] + coef[1] z^-1 + coef[2] z^-2 and its exact values at z = +1 and z = -1.
 struct Discrete {
   double coef[3] = {};
   double at_plus_one = 0.0;
   double at_minus_one = 0.0;
 };
 
-int clamped_count(int count) { return count < 0 ? 0 : (count > kMaxBiquads ? kMaxBiquads : count); }
-int clamped_len(int len) { return len < 0 ? 0 : (len > kMaxFilterOrder + 1 ? kMaxFilterOrder + 1 : len); }
-
-// Horner evaluation of c[0] s^(len-1) + ... + c[len-1] and of its derivative.
+// Horner evaluation of c[0] s^(len-1) + ... + c[len-1], and of its derivative.
 Complex evaluate(const double* c, int len, Complex s, Complex* derivative = nullptr) {
-  Complex value = 0.0;
-  Complex slope = 0.0;
+  Complex value = 0.0, slope = 0.0;
   for (int k = 0; k < len; ++k) {
     slope = slope * s + value;
     value = value * s + c[k];
@@ -71,24 +69,21 @@ Complex evaluate(const double* c, int len, Complex s, Complex* derivative = null
   return value;
 }
 
-// Newton steps on the unscaled polynomial.
+// Newton steps on the unscaled polynomial, each kept only if it reduces |p(root)|.
 Complex polish(const double* c, int degree, Complex root) {
-  Complex slope;
-  Complex value = evaluate(c, degree + 1, root, &slope);  // kept while |p(root)| decreases
-  for (int step = 0; step < kNewtonPolishSteps && value != 0.0 && slope != 0.0; ++step) {
+  for (int step = 0; step < kNewtonPolishSteps; ++step) {
+    Complex slope;
+    const Complex value = evaluate(c, degree + 1, root, &slope);
+    if (value == 0.0 || slope == 0.0) break;
     const Complex next = root - value / slope;
-    Complex next_slope;
-    const Complex next_value = evaluate(c, degree + 1, next, &next_slope);
-    if (!(std::abs(next_value) < std::abs(value))) break;
+    if (!(std::abs(evaluate(c, degree + 1, next)) < std::abs(value))) break;
     root = next;
-    value = next_value;
-    slope = next_slope;
   }
   return root;
 }
 
-// Roots of c[0] s^n + ... + c[n] with c[0] != 0, c[n] != 0, n <= kMaxFilterOrder. The variable
-// is scaled (s = sigma t, |constant term| = 1) so the companion matrix is well balanced.
+// Roots of c[0] s^n + ... + c[n] (c[0] != 0, c[n] != 0, n <= 8), appended to `roots`. The
+// variable is scaled, s = sigma t with |constant term| = 1, to balance the companion matrix.
 bool find_roots(const double* c, int degree, Roots& roots) {
   if (degree == 0) return true;
   if (degree == 1) {
@@ -106,27 +101,27 @@ bool find_roots(const double* c, int degree, Roots& roots) {
   Eigen::EigenSolver<CompanionMatrix> solver(degree);  // storage within the fixed maximum size
   solver.compute(companion, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) return false;
+  const int pairs_before = roots.pair_count;
   int lower_count = 0;
   for (int i = 0; i < degree; ++i) {
     const Complex eigenvalue = solver.eigenvalues()(i) * sigma;
     if (!std::isfinite(eigenvalue.real()) || !std::isfinite(eigenvalue.imag())) return false;
-    if (eigenvalue.imag() == 0.0) {  // Eigen returns real eigenvalues with an exact zero imag
+    if (eigenvalue.imag() == 0.0) {  // Eigen gives real eigenvalues an exact zero imaginary part
       roots.real[roots.real_count++] = polish(c, degree, eigenvalue).real();
-    } else if (eigenvalue.imag() > 0.0) {
-      if (roots.pair_count >= kMaxBiquads) return false;
-      roots.pair[roots.pair_count++] = polish(c, degree, eigenvalue);
-    } else {
+    } else if (eigenvalue.imag() < 0.0) {
       ++lower_count;
+    } else if (roots.pair_count < kMaxBiquads) {
+      roots.pair[roots.pair_count++] = polish(c, degree, eigenvalue);
     }
   }
-  return lower_count == roots.pair_count;
+  return lower_count == roots.pair_count - pairs_before;  // every pair seen from both sides
 }
 
 // Complex pairs first, then real roots two by two, then a leftover first-order factor (last).
-// Real roots are sorted by magnitude: the leftover first-order factor takes the slowest one and
-// the pairs are formed outside-in (slowest with fastest). A section's DC denominator
-// 1 + a1 + a2 scales with the product of its pole magnitudes, and float coefficients can only
-// hold it to an absolute 2^-25, so this keeps the worst section as well conditioned as possible.
+// Real roots are sorted by magnitude; the leftover takes the slowest, and pairs are formed
+// outside-in (slowest with fastest). A section's DC denominator 1 + a1 + a2 scales with the
+// product of its pole magnitudes while float holds it only to 2^-25 absolute, so this keeps the
+// worst-conditioned section as good as the roots allow.
 int make_factors(const Roots& roots, Factor* factors) {
   int count = 0;
   for (int i = 0; i < roots.pair_count; ++i) {
@@ -136,61 +131,57 @@ int make_factors(const Roots& roots, Factor* factors) {
   const int n = roots.real_count;
   for (int i = 0; i < n; ++i) {  // insertion sort, at most 8 x 8 steps
     int j = i;
-    for (; j > 0 && std::abs(sorted[j - 1]) > std::abs(roots.real[i]); --j) sorted[j] = sorted[j - 1];
+    for (; j > 0 && std::abs(sorted[j - 1]) > std::abs(roots.real[i]); --j) {
+      sorted[j] = sorted[j - 1];
+    }
     sorted[j] = roots.real[i];
   }
   const int first = n % 2;  // sorted[0] is the leftover when n is odd
   for (int i = 0; i < (n - first) / 2; ++i) {
-    const double r0 = sorted[first + i];
-    const double r1 = sorted[n - 1 - i];
+    const double r0 = sorted[first + i], r1 = sorted[n - 1 - i];
     factors[count++] = {{1.0, -(r0 + r1), r0 * r1}, 2};
   }
   if (first == 1) factors[count++] = {{0.0, 1.0, -sorted[0]}, 1};
   return count;
 }
 
-// Scale of a section num/den (both monic) giving it unit gain at DC; if num(0) = 0, unit gain
-// at high frequency (equal orders); else (num = s over a quadratic) unit gain at resonance.
+// Scale giving the monic section num/den unit gain at DC; if num(0) = 0, unit gain at high
+// frequency (equal orders); otherwise (num = s over a quadratic) unit gain at the resonance.
 double section_scale(const Factor& num, const Factor& den) {
   if (num.c[2] != 0.0) return den.c[2] / num.c[2];
-  if (num.order == den.order) return 1.0;
-  return den.c[1];
+  return num.order == den.order ? 1.0 : den.c[1];
 }
 
-// Tustin map of one polynomial of a section of order `order`, multiplied by (z+1)^order / z^order
-// and divided by `divisor`.
+// Tustin map of one polynomial p of a section of order m: p(c (z-1)/(z+1)) (z+1)^m / z^m, divided
+// by `divisor`. Values at z = +-1 follow exactly from (z-1) and (z+1) vanishing there.
 Discrete bilinear(const Factor& p, int order, double c, double divisor) {
-  const double cc = c * c;
-  Discrete d = order == 2 ? Discrete{{p.c[0] * cc + p.c[1] * c + p.c[2], 2.0 * (p.c[2] - p.c[0] * cc),
-                                        p.c[0] * cc - p.c[1] * c + p.c[2]},
-                                       4.0 * p.c[2], 4.0 * p.c[0] * cc}
-                          : Discrete{{p.c[1] * c + p.c[2], p.c[2] - p.c[1] * c, 0.0}, 2.0 * p.c[2],
-                                     2.0 * p.c[1] * c};
-  for (double& value : d.coef) value /= divisor;
-  d.at_plus_one /= divisor;
-  d.at_minus_one /= divisor;
-  return d;
+  const double c2 = p.c[0] * c * c, c1 = p.c[1] * c, c0 = p.c[2];  // s^2, s, 1 terms
+  Discrete r = order == 2 ? Discrete{{c2 + c1 + c0, 2.0 * (c0 - c2), c2 - c1 + c0}, 4 * c0, 4 * c2}
+                          : Discrete{{c1 + c0, c0 - c1, 0.0}, 2.0 * c0, 2.0 * c1};
+  for (double& value : r.coef) value /= divisor;
+  r.at_plus_one /= divisor;
+  r.at_minus_one /= divisor;
+  return r;
 }
 
 // Rounds to float, choosing the last coefficient so that the smaller (worse conditioned) of the
-// values at z = +1 and z = -1 stays as exact as float allows: poles or zeros close to z = 1 (low
-// frequencies at a high rate) would otherwise lose most of their DC accuracy.
-void round_to_float(const Discrete& d, int order, float* out) {
-  const bool keep_plus = std::abs(d.at_plus_one) <= std::abs(d.at_minus_one);
-  const double first = static_cast<double>(out[0] = static_cast<float>(d.coef[0]));
+// values at z = +1 and z = -1 stays as exact as float allows: poles or zeros close to z = 1 (slow
+// ones at a high rate) would otherwise lose most of their DC accuracy.
+void round_to_float(const Discrete& r, int order, float* out) {
+  const bool keep_plus = std::abs(r.at_plus_one) <= std::abs(r.at_minus_one);
+  const double first = d(out[0] = static_cast<float>(r.coef[0]));
   if (order == 1) {
-    out[1] = static_cast<float>(keep_plus ? d.at_plus_one - first : first - d.at_minus_one);
+    out[1] = static_cast<float>(keep_plus ? r.at_plus_one - first : first - r.at_minus_one);
     out[2] = 0.0f;
     return;
   }
-  const double second = static_cast<double>(out[1] = static_cast<float>(d.coef[1]));
-  out[2] = static_cast<float>(keep_plus ? d.at_plus_one - first - second
-                                        : d.at_minus_one - first + second);
+  const double second = d(out[1] = static_cast<float>(r.coef[1]));
+  out[2] = static_cast<float>(keep_plus ? r.at_plus_one - first - second
+                                        : r.at_minus_one - first + second);
 }
 
 // Gain of a float section at z = +1 (sign = 1) or z = -1 (sign = -1), computed in double.
 double section_gain_at(const Biquad& q, double sign) {
-  const auto d = [](float v) { return static_cast<double>(v); };
   return (d(q.b0) + sign * d(q.b1) + d(q.b2)) / (1.0 + sign * d(q.a1) + d(q.a2));
 }
 
@@ -209,7 +200,6 @@ float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float
 }
 
 void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, float x) {
-  const auto d = [](float v) { return static_cast<double>(v); };
   double input = d(x);  // the sections see x itself: the gain is applied at the output
   for (int i = 0; i < clamped_count(filter.count); ++i) {  // fixed point for a constant input
     const Biquad& q = filter.section[i];
@@ -224,7 +214,6 @@ void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, floa
 std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double w_rad_s,
                                              double rate_Hz) {
   const Complex z1 = std::exp(Complex(0.0, -w_rad_s / rate_Hz));  // z^-1
-  const auto d = [](float v) { return static_cast<double>(v); };
   Complex response = d(filter.gain);
   for (int i = 0; i < clamped_count(filter.count); ++i) {
     const Biquad& q = filter.section[i];
@@ -235,21 +224,22 @@ std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double
 
 bool make_continuous_tf(const double* num, int num_len, const double* den, int den_len,
                         ContinuousTf& out) {
-  if (num_len < 0 || den_len < 0 || num_len > kMaxFilterOrder + 1 ||
-      den_len > kMaxFilterOrder + 1 || (num_len > 0 && num == nullptr) ||
-      (den_len > 0 && den == nullptr)) {
-    return false;
-  }
+  const auto fits = [](const double* p, int len) {
+    return len >= 0 && len <= kMaxFilterOrder + 1 && (len == 0 || p != nullptr);
+  };
+  if (!fits(num, num_len) || !fits(den, den_len)) return false;
   out = ContinuousTf{};
-  for (int k = 0; k < num_len; ++k) out.num[k] = num[k];
-  for (int k = 0; k < den_len; ++k) out.den[k] = den[k];
+  std::copy(num, num + num_len, out.num);
+  std::copy(den, den + den_len, out.den);
   out.num_len = num_len;
   out.den_len = den_len;
   return true;
 }
 
 std::complex<double> continuous_response(const ContinuousTf& tf, std::complex<double> s) {
-  return evaluate(tf.num, clamped_len(tf.num_len), s) / evaluate(tf.den, clamped_len(tf.den_len), s);
+  const int top = kMaxFilterOrder + 1;
+  return evaluate(tf.num, std::clamp(tf.num_len, 0, top), s) /
+         evaluate(tf.den, std::clamp(tf.den_len, 0, top), s);
 }
 
 const char* to_string(FilterDesignError error) {
@@ -261,7 +251,8 @@ const char* to_string(FilterDesignError error) {
     case E::kLeadingZero: return "denominator's leading coefficient is zero";
     case E::kImproper: return "numerator degree exceeds denominator degree (improper)";
     case E::kTooHighOrder: return "filter order above 8";
-    case E::kUnstable: return "denominator has a pole with non-negative real part (Q must be stable)";
+    case E::kUnstable:
+      return "denominator has a pole with non-negative real part (Q must be stable)";
     case E::kBadRate: return "sample rate is not finite and positive";
     case E::kBadPrewarp: return "pre-warp frequency is negative, not finite, or at/above Nyquist";
     case E::kRootFindingFailed: return "polynomial root finding did not converge";
@@ -274,8 +265,10 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   using E = FilterDesignError;
   if (tf.num_len <= 0 || tf.den_len <= 0) return E::kEmpty;
   if (tf.num_len > kMaxFilterOrder + 1 || tf.den_len > kMaxFilterOrder + 1) return E::kTooHighOrder;
-  for (int k = 0; k < tf.num_len; ++k) if (!std::isfinite(tf.num[k])) return E::kNotFinite;
-  for (int k = 0; k < tf.den_len; ++k) if (!std::isfinite(tf.den[k])) return E::kNotFinite;
+  if (!std::all_of(tf.num, tf.num + tf.num_len, [](double v) { return std::isfinite(v); }) ||
+      !std::all_of(tf.den, tf.den + tf.den_len, [](double v) { return std::isfinite(v); })) {
+    return E::kNotFinite;
+  }
   if (!std::isfinite(rate_Hz) || !(rate_Hz > 0.0)) return E::kBadRate;
   if (!std::isfinite(prewarp_rad_s) || prewarp_rad_s < 0.0 || prewarp_rad_s >= kPi * rate_Hz) {
     return E::kBadPrewarp;
@@ -289,7 +282,7 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   if (den[0] == 0.0) return E::kLeadingZero;
   if (num_len - 1 > den_degree) return E::kImproper;
 
-  // Poles. Hurwitz's necessary condition (all coefficients of one sign, none zero) rejects poles
+  // Poles. Hurwitz's necessary condition (all coefficients nonzero and of one sign) rejects poles
   // at s = 0 and purely imaginary pairs exactly; the roots then give the general test.
   for (int k = 1; k <= den_degree; ++k) {
     if (den[k] == 0.0 || std::signbit(den[k]) != std::signbit(den[0])) return E::kUnstable;
@@ -305,7 +298,7 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     return E::kOk;
   }
 
-  // Zeros: those at s = 0 exactly (trailing zero coefficients) first, then the others.
+  // Zeros: those at s = 0 exactly (trailing zero coefficients), then the others.
   int num_degree = num_len - 1;
   Roots zeros;
   for (; num_degree > 0 && num[num_degree] == 0.0; --num_degree) {
@@ -313,15 +306,12 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   }
   if (!find_roots(num, num_degree, zeros)) return E::kRootFindingFailed;
 
-  // Sections: one per denominator factor; numerator factors go to the quadratic sections in
-  // order, and a first-order numerator factor to the first-order section if there is one.
-  Factor den_factors[kMaxBiquads];
-  Factor num_factors[kMaxBiquads];
+  // One section per denominator factor. Numerator factors go to the quadratic sections in order,
+  // a first-order one to the first-order section if there is one; the rest get numerator 1.
+  Factor den_factors[kMaxBiquads], num_factors[kMaxBiquads], section_num[kMaxBiquads];
   const int count = make_factors(poles, den_factors);
   const int num_count = make_factors(zeros, num_factors);
-  Factor section_num[kMaxBiquads];
-  int next = 0;
-  for (int k = 0; k < num_count; ++k) {
+  for (int k = 0, next = 0; k < num_count; ++k) {
     const bool to_last =
         count > 0 && num_factors[k].order == 1 && den_factors[count - 1].order == 1;
     const int target = to_last ? count - 1 : next++;
@@ -331,7 +321,7 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     section_num[target] = num_factors[k];
   }
 
-  // Tustin map of every section, then rounding to float.
+  // Tustin map of every section (a0 = 1), then rounding to float.
   const double c = prewarp_rad_s > 0.0 ? prewarp_rad_s / std::tan(prewarp_rad_s / (2.0 * rate_Hz))
                                        : 2.0 * rate_Hz;
   const double leading_ratio = num[0] / den[0];
@@ -341,29 +331,27 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   for (int i = 0; i < count; ++i) {
     const int order = den_factors[i].order;
     const double scale = section_scale(section_num[i], den_factors[i]);
-    const Discrete d = bilinear(den_factors[i], order, c, 1.0);
-    const Discrete a = bilinear(den_factors[i], order, c, d.coef[0]);  // a0 = 1
-    const Discrete b = bilinear(section_num[i], order, c, d.coef[0] / scale);
-    float a_float[3], b_float[3];
-    round_to_float(a, order, a_float);
-    round_to_float(b, order, b_float);
-    result.section[i] = {b_float[0], b_float[1], b_float[2], a_float[1], a_float[2]};
+    const double a0 = bilinear(den_factors[i], order, c, 1.0).coef[0];
+    float a[3], b[3];
+    round_to_float(bilinear(den_factors[i], order, c, a0), order, a);
+    round_to_float(bilinear(section_num[i], order, c, a0 / scale), order, b);
+    result.section[i] = {b[0], b[1], b[2], a[1], a[2]};
     gain /= scale;
   }
 
   // Re-normalise on the float coefficients at z = 1 (DC) or, failing that, z = -1 (s -> inf).
   const bool dc_defined = num[num_len - 1] != 0.0;
   if (dc_defined || num_len - 1 == den_degree) {
-    const double sign = dc_defined ? 1.0 : -1.0;
+    const double z = dc_defined ? 1.0 : -1.0;
     gain = dc_defined ? num[num_len - 1] / den[den_degree] : leading_ratio;
-    for (int i = 0; i < count; ++i) gain /= section_gain_at(result.section[i], sign);
+    for (int i = 0; i < count; ++i) gain /= section_gain_at(result.section[i], z);
   }
   result.gain = static_cast<float>(gain);
   bool finite = std::isfinite(result.gain);
   for (const Biquad& q : result.section) {
     for (float v : {q.b0, q.b1, q.b2, q.a1, q.a2}) finite = finite && std::isfinite(v);
   }
-  if (!finite) return E::kNotFinite;  // e.g. a gain beyond float range
+  if (!finite) return E::kNotFinite;  // e.g. a gain beyond the float range
   out = result;
   return E::kOk;
 }
