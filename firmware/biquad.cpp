@@ -159,8 +159,7 @@ Discrete bilinear(const Factor& p, int order, double c, double divisor) {
   Discrete r = order == 2 ? Discrete{{c2 + c1 + c0, 2.0 * (c0 - c2), c2 - c1 + c0}, 4 * c0, 4 * c2}
                           : Discrete{{c1 + c0, c0 - c1, 0.0}, 2.0 * c0, 2.0 * c1};
   for (double& value : r.coef) value /= divisor;
-  r.at_plus_one /= divisor;
-  r.at_minus_one /= divisor;
+  r.at_plus_one /= divisor, r.at_minus_one /= divisor;
   return r;
 }
 
@@ -170,14 +169,14 @@ Discrete bilinear(const Factor& p, int order, double c, double divisor) {
 void round_to_float(const Discrete& r, int order, float* out) {
   const bool keep_plus = std::abs(r.at_plus_one) <= std::abs(r.at_minus_one);
   const double first = d(out[0] = static_cast<float>(r.coef[0]));
-  if (order == 1) {
+  if (order == 1) {  // b0 + b1 z^-1 (or 1 + a1 z^-1)
     out[1] = static_cast<float>(keep_plus ? r.at_plus_one - first : first - r.at_minus_one);
     out[2] = 0.0f;
-    return;
+  } else {
+    const double second = d(out[1] = static_cast<float>(r.coef[1]));
+    out[2] = static_cast<float>(keep_plus ? r.at_plus_one - first - second
+                                          : r.at_minus_one - first + second);
   }
-  const double second = d(out[1] = static_cast<float>(r.coef[1]));
-  out[2] = static_cast<float>(keep_plus ? r.at_plus_one - first - second
-                                        : r.at_minus_one - first + second);
 }
 
 // Gain of a float section at z = +1 (sign = 1) or z = -1 (sign = -1), computed in double.
@@ -231,8 +230,7 @@ bool make_continuous_tf(const double* num, int num_len, const double* den, int d
   out = ContinuousTf{};
   std::copy(num, num + num_len, out.num);
   std::copy(den, den + den_len, out.den);
-  out.num_len = num_len;
-  out.den_len = den_len;
+  out.num_len = num_len, out.den_len = den_len;
   return true;
 }
 
@@ -293,7 +291,7 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   for (int i = 0; i < poles.pair_count; ++i) {
     if (!(poles.pair[i].real() < -kStabilityMargin * std::abs(poles.pair[i]))) return E::kUnstable;
   }
-  if (num_len == 0) {  // Q = 0
+  if (num_len == 0) {  // Q = 0: count 0, gain 0
     out = BiquadCascade{};
     return E::kOk;
   }
@@ -347,11 +345,11 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     for (int i = 0; i < count; ++i) gain /= section_gain_at(result.section[i], z);
   }
   result.gain = static_cast<float>(gain);
-  bool finite = std::isfinite(result.gain);
+  bool finite = std::isfinite(result.gain);  // false e.g. for a gain beyond the float range
   for (const Biquad& q : result.section) {
     for (float v : {q.b0, q.b1, q.b2, q.a1, q.a2}) finite = finite && std::isfinite(v);
   }
-  if (!finite) return E::kNotFinite;  // e.g. a gain beyond the float range
+  if (!finite) return E::kNotFinite;
   out = result;
   return E::kOk;
 }
