@@ -19,15 +19,19 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Eigen code computes the same bits on the host and on the board (no SSE paths).
-add_compile_definitions(EIGEN_DONT_VECTORIZE)
+# Heap checks: a host binary links the firmware with the simulator's dynamic Eigen matrices, and
+# EIGEN_NO_MALLOC in some translation units only would give Eigen's inline malloc check two
+# definitions (an ODR violation: the sim then aborts in Debug builds). So the host uses Eigen's
+# runtime form of the same check everywhere, and the firmware forbids the heap around its Eigen
+# code (firmware/biquad.cpp); the board build defines EIGEN_NO_MALLOC itself.
+add_compile_definitions(EIGEN_DONT_VECTORIZE EIGEN_RUNTIME_NO_MALLOC)
 
 # Flags for the portable core (firmware/, hal/), linked PRIVATE so they do not leak into host
-# code: warnings are errors, no exceptions, no RTTI, no heap inside Eigen.
+# code: warnings are errors, no exceptions, no RTTI.
 add_library(jtf_core_flags INTERFACE)
 target_compile_options(jtf_core_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Werror
   -fno-exceptions -fno-rtti)
-target_compile_definitions(jtf_core_flags INTERFACE EIGEN_NO_MALLOC)
 
 add_subdirectory(firmware)
 add_subdirectory(hal)

@@ -18,10 +18,14 @@
 
 // Eigen's blocked Householder code (instantiated, never run for n <= 8) trips GCC 12's
 // -Wmaybe-uninitialized inside Eigen's own headers; silence that for Eigen only.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Eigenvalues>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 namespace jtf {
 namespace {
@@ -36,6 +40,19 @@ constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue sol
 
 double d(float v) { return static_cast<double>(v); }
 int clamped_count(int count) { return std::clamp(count, 0, kMaxBiquads); }
+
+// Forbids Eigen's heap for its lifetime. The board defines EIGEN_NO_MALLOC (a compile-time
+// ban); the host build uses Eigen's runtime switch, since its binaries also link the simulator's
+// dynamic matrices (see the top-level CMakeLists.txt).
+struct NoHeapScope {
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  bool previous = Eigen::internal::is_malloc_allowed();
+  NoHeapScope() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~NoHeapScope() { Eigen::internal::set_is_malloc_allowed(previous); }
+  NoHeapScope(const NoHeapScope&) = delete;
+  NoHeapScope& operator=(const NoHeapScope&) = delete;
+#endif
+};
 
 // Roots of a real polynomial: the real ones, and one member of each complex-conjugate pair.
 struct Roots {
@@ -98,6 +115,7 @@ bool find_roots(const double* c, int degree, Roots& roots) {
     companion(0, k - 1) = -c[k] / (c[0] * sigma_power);
     if (k < degree) companion(k, k - 1) = 1.0;
   }
+  const NoHeapScope no_heap;  // Eigen asserts (in builds with asserts) if it touches the heap
   Eigen::EigenSolver<CompanionMatrix> solver(degree);  // storage within the fixed maximum size
   solver.compute(companion, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) return false;
