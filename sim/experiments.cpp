@@ -60,25 +60,57 @@ void start(SimJoint& joint) {
     throw ConfigError("servo refused position mode after the auto-zero");
 }
 
-// The host's trajectory generator: theta_d, its velocity, and as torque feedforward the rotor
-// part of eq. 10's inverse dynamics, J theta_d'' + b theta_d' with the rotor's own inertia and
-// viscous friction (the motor's data sheet). The link is never modelled: that is JTF's job.
-void command(SimJoint& joint, const RigConfig& rig, double theta_ref, double omega_ref,
-             double alpha_ref) {
-  const double tau_ff = rig.plant.rotor.inertia_kgm2 * alpha_ref +
-                        rig.plant.rotor.viscous_Nms_per_rad * omega_ref;
-  servo_set_position(joint.servo, {static_cast<float>(theta_ref), static_cast<float>(omega_ref),
-                                   static_cast<float>(tau_ff)});
-}
+struct Reference {
+  double theta, omega, alpha;  // theta_d and its first two derivatives
+};
 
 double autozero_seconds(const ServoConfig& servo) {
   return static_cast<double>(servo.sensor.autozero_samples + 1) /
          static_cast<double>(servo.rate_Hz);
 }
 
-int ticks_for(const SimJoint& j, double seconds) {
-  return static_cast<int>(std::lround(seconds * static_cast<double>(j.servo.config.rate_Hz)));
-}
+// One simulated run: the joint, its trace and its faults.
+struct Run {
+  Run(const RigConfig& rig_config, const PlantConfig& plant, ExperimentResult& result_out)
+      : rig(rig_config), joint(plant, rig_config.servo), result(result_out),
+        recorder(rig_config.servo.rate_Hz) {
+    start(joint);
+  }
+
+  // Follows reference(t) for `seconds` (t from the call), scoring into `score` if given, and
+  // calling after_tick(t) after each tick. The host's trajectory generator sends theta_d, its
+  // velocity as velocity feedforward, and as torque feedforward the rotor part of eq. 10's
+  // inverse dynamics, J theta_d'' + b theta_d', with the rotor's own inertia and viscous
+  // friction (the motor's data sheet): the link is never modelled, that is JTF's job.
+  template <class ReferenceFn, class AfterTick>
+  void follow(double seconds, ReferenceFn reference, Score* score, AfterTick after_tick) {
+    const double t0 = joint.time_s();
+    const int n = static_cast<int>(
+        std::lround(seconds * static_cast<double>(joint.servo.config.rate_Hz)));
+    for (int k = 0; k < n; ++k) {
+      const Reference ref = reference(joint.time_s() - t0);
+      const double tau_ff = rig.plant.rotor.inertia_kgm2 * ref.alpha +
+                            rig.plant.rotor.viscous_Nms_per_rad * ref.omega;
+      servo_set_position(joint.servo, {static_cast<float>(ref.theta),
+                                       static_cast<float>(ref.omega),
+                                       static_cast<float>(tau_ff)});
+      joint.tick();
+      result.faults |= joint.servo.faults;
+      if (score) score->add(ref.theta - joint.servo.theta_rad, joint.servo.sensor.tau_joint_Nm);
+      recorder.add(result, joint, ref.theta);
+      after_tick(joint.time_s() - t0);
+    }
+  }
+  template <class ReferenceFn>
+  void follow(double seconds, ReferenceFn reference, Score* score) {
+    follow(seconds, reference, score, [](double) {});
+  }
+
+  const RigConfig& rig;
+  SimJoint joint;
+  ExperimentResult& result;
+  Recorder recorder;
+};
 
 ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
@@ -86,23 +118,13 @@ ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& 
   plant.disturbance.kind = DisturbanceKind::kRandom;
   if (o.seed) plant.disturbance.seed = *o.seed;
   plant.disturbance.start_s = autozero_seconds(rig.servo);  // the dynamometer starts after it
-  SimJoint joint(plant, rig.servo);
-  start(joint);
-  const double seconds = o.seconds > 0 ? o.seconds : 20.0;
+  Run run(rig, plant, r);
   const double ramp_rad_s = 0.2;  // the ramp reference of Fig. 10
-  const double t0 = joint.time_s();
   Score score;
-  Recorder rec(joint.servo.config.rate_Hz);
-  for (int k = 0, n = ticks_for(joint, seconds); k < n; ++k) {
-    const double theta_ref = ramp_rad_s * (joint.time_s() - t0);
-    command(joint, rig, theta_ref, ramp_rad_s, 0.0);
-    joint.tick();
-    r.faults |= joint.servo.faults;
-    score.add(theta_ref - joint.servo.theta_rad, joint.servo.sensor.tau_joint_Nm);
-    rec.add(r, joint, theta_ref);
-  }
+  run.follow(o.seconds > 0 ? o.seconds : 20.0,
+             [&](double t) { return Reference{ramp_rad_s * t, ramp_rad_s, 0.0}; }, &score);
   score.store(r);
-  r.ticks = joint.servo.ticks;
+  r.ticks = run.joint.servo.ticks;
   return r;
 }
 
@@ -110,38 +132,25 @@ ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
   PlantConfig plant = rig.plant;
   plant.disturbance.kind = DisturbanceKind::kNone;
-  SimJoint joint(plant, rig.servo);
-  start(joint);
-  Recorder rec(joint.servo.config.rate_Hz);
+  Run run(rig, plant, r);
   // Approach the trajectory's start, pi/4, by a quintic over 2 s and hold 1 s (not scored).
   const double amplitude = kPi / 4.0, t_move = 2.0, t_hold = 1.0;
-  const double t0 = joint.time_s();
-  for (int k = 0, n = ticks_for(joint, t_move + t_hold); k < n; ++k) {
-    const double s = std::fmin(1.0, (joint.time_s() - t0) / t_move);
-    const double shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-    const double rate = s < 1.0 ? 30.0 * s * s * (1.0 - s) * (1.0 - s) / t_move : 0.0;
-    const double accel =
-        s < 1.0 ? 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (t_move * t_move) : 0.0;
-    command(joint, rig, amplitude * shape, amplitude * rate, amplitude * accel);
-    joint.tick();
-    r.faults |= joint.servo.faults;
-    rec.add(r, joint, amplitude * shape);
-  }
-  // The chapter's trajectory theta_d = (pi/4) cos(pi t / 3), with its velocity feedforward.
-  const double seconds = o.seconds > 0 ? o.seconds : 12.0;
-  const double w = kPi / 3.0, t1 = joint.time_s();
+  run.follow(t_move + t_hold, [&](double t) {
+    const double s = std::fmin(1.0, t / t_move);
+    if (s >= 1.0) return Reference{amplitude, 0.0, 0.0};
+    return Reference{amplitude * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
+                     amplitude * 30.0 * s * s * (1.0 - s) * (1.0 - s) / t_move,
+                     amplitude * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (t_move * t_move)};
+  }, nullptr);
+  // The chapter's trajectory theta_d = (pi/4) cos(pi t / 3).
+  const double w = kPi / 3.0;
   Score score;
-  for (int k = 0, n = ticks_for(joint, seconds); k < n; ++k) {
-    const double t = joint.time_s() - t1;
-    const double theta_ref = amplitude * std::cos(w * t);
-    command(joint, rig, theta_ref, -amplitude * w * std::sin(w * t), -w * w * theta_ref);
-    joint.tick();
-    r.faults |= joint.servo.faults;
-    score.add(theta_ref - joint.servo.theta_rad, joint.servo.sensor.tau_joint_Nm);
-    rec.add(r, joint, theta_ref);
-  }
+  run.follow(o.seconds > 0 ? o.seconds : 12.0, [&](double t) {
+    const double theta = amplitude * std::cos(w * t);
+    return Reference{theta, -amplitude * w * std::sin(w * t), -w * w * theta};
+  }, &score);
   score.store(r);
-  r.ticks = joint.servo.ticks;
+  r.ticks = run.joint.servo.ticks;
   return r;
 }
 
@@ -150,38 +159,27 @@ ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
 ExperimentResult run_sensitivity(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
   Score score;
+  const auto hold = [](double) { return Reference{0.0, 0.0, 0.0}; };
   for (double w : o.freqs_rad_s) {
     if (!(std::isfinite(w) && w > 0.0)) throw ConfigError("--freqs: each must be > 0 rad/s");
     PlantConfig plant = dynamometer_plant(rig);
     plant.disturbance.kind = DisturbanceKind::kSine;
     plant.disturbance.frequency_rad_s = w;
     plant.disturbance.start_s = autozero_seconds(rig.servo);
-    SimJoint joint(plant, rig.servo);
-    start(joint);
+    Run run(rig, plant, r);
     const double period = 2.0 * kPi / w;
-    const double settle = std::fmax(o.seconds > 0 ? o.seconds : 8.0, 3.0 * period);
-    const double measure = period * std::ceil(std::fmax(4.0, 2.0 * period) / period);
-    Recorder rec(joint.servo.config.rate_Hz);
-    for (int k = 0, n = ticks_for(joint, settle); k < n; ++k) {
-      command(joint, rig, 0.0, 0.0, 0.0);
-      joint.tick();
-      r.faults |= joint.servo.faults;
-    }
+    run.follow(std::fmax(o.seconds > 0 ? o.seconds : 8.0, 3.0 * period), hold, nullptr);
     std::complex<double> theta_w = 0.0, tau_w = 0.0;
-    const double t_start = joint.time_s();
-    for (int k = 0, n = ticks_for(joint, measure); k < n; ++k) {
-      command(joint, rig, 0.0, 0.0, 0.0);
-      joint.tick();
-      r.faults |= joint.servo.faults;
-      const std::complex<double> e = std::polar(1.0, -w * (joint.time_s() - t_start));
-      theta_w += static_cast<double>(joint.servo.theta_rad) * e;
-      tau_w += static_cast<double>(joint.servo.sensor.tau_joint_Nm) * e;
-      score.add(-joint.servo.theta_rad, joint.servo.sensor.tau_joint_Nm);
-      rec.add(r, joint, 0.0);
-    }
+    const Servo& servo = run.joint.servo;
+    run.follow(period * std::ceil(std::fmax(4.0, 2.0 * period) / period), hold, &score,
+               [&](double t) {
+                 const std::complex<double> e = std::polar(1.0, -w * t);
+                 theta_w += static_cast<double>(servo.theta_rad) * e;
+                 tau_w += static_cast<double>(servo.sensor.tau_joint_Nm) * e;
+               });
     r.freq_rad_s.push_back(w);
     r.magnitude_rad_per_Nm.push_back(std::abs(theta_w) / std::abs(tau_w));
-    r.ticks += joint.servo.ticks;
+    r.ticks += servo.ticks;
   }
   score.store(r);
   return r;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <set>
+#include <utility>
 #include <sstream>
 
 #include "firmware/config_check.hpp"
@@ -20,21 +22,25 @@ std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-// A map section: rejects unknown keys up front, then reads the keys that are present.
+// A map section. Every key it is asked about becomes known; finish() then rejects the rest, so
+// each key is named once, where it is read.
 class Section {
  public:
-  Section(const YAML::Node& node, std::string path, std::initializer_list<const char*> keys)
-      : node_(node), path_(std::move(path)) {
-    if (!node_.IsMap()) fail(path_, "must be a map of keys");
+  Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) fail(path_.empty() ? "yaml" : path_, "must be a map of keys");
+  }
+
+  void finish() const {
     for (const auto& item : node_) {
       const std::string key = item.first.as<std::string>();
-      bool known = false;
-      for (const char* k : keys) known = known || key == k;
-      if (!known) fail(join(path_, key), "unknown key");
+      if (known_.count(key) == 0) fail(join(path_, key), "unknown key");
     }
   }
 
-  bool has(const char* key) const { return static_cast<bool>(node_[key]); }
+  bool has(const char* key) const {
+    known_.insert(key);
+    return static_cast<bool>(node_[key]);
+  }
   YAML::Node node(const char* key) const { return node_[key]; }
   std::string path(const char* key) const { return join(path_, key); }
 
@@ -67,6 +73,23 @@ class Section {
   void read(const char* key, std::vector<double>& out) const {
     if (has(key)) out = numbers(node_[key], path(key), 0);
   }
+  // One of a few words, e.g. anti_windup: clamp | back_calculation.
+  template <class Enum>
+  void read_choice(const char* key,
+                   std::initializer_list<std::pair<const char*, Enum>> choices, Enum& out) const {
+    if (!has(key)) return;
+    const std::string word = node_[key].IsScalar() ? node_[key].Scalar() : "";
+    std::string names;
+    for (const auto& [name, value] : choices) {
+      if (word == name) {
+        out = value;
+        return;
+      }
+      names += (names.empty() ? "" : " or ") + std::string(name);
+    }
+    fail(path(key), "must be " + names + ", got '" + word + "'");
+  }
+
   template <std::size_t N>
   void read(const char* key, std::array<double, N>& out) const {
     if (!has(key)) return;
@@ -104,6 +127,7 @@ class Section {
  private:
   YAML::Node node_;
   std::string path_;
+  mutable std::set<std::string> known_;
 };
 
 ContinuousTf to_tf(const std::vector<double>& num, const std::vector<double>& den,
@@ -125,12 +149,13 @@ void read_q_filter(const YAML::Node& n, const std::string& key, ContinuousTf& tf
     else fail(key, "must be off, one or {num, den}, got '" + word + "'");
     return;
   }
-  const Section q(n, key, {"num", "den", "prewarp_rad_s"});
+  const Section q(n, key);
   if (!q.has("num") || !q.has("den")) fail(key, "needs both num and den");
   std::vector<double> num, den;
   q.read("num", num);
   q.read("den", den);
   q.read("prewarp_rad_s", prewarp_rad_s);
+  q.finish();
   tf = to_tf(num, den, key);
 }
 
@@ -156,58 +181,55 @@ void read_sensor(const Section& s, SensorConfig& c) {
   s.read("noise_rms_V", c.noise_rms_V);
   s.read("adc_bits", c.adc_bits);
   s.read("adc_full_scale_V", c.adc_full_scale_V);
+  s.finish();
 }
 
 void read_servo(const Section& s, ServoConfig& c) {
   s.read("rate_Hz", c.rate_Hz);
   if (s.has("calibration")) {
-    const Section k(s.node("calibration"), s.path("calibration"),
-                    {"sensor_gain_Nm_per_V", "sensor_offset_Nm", "autozero_samples"});
+    const Section k(s.node("calibration"), s.path("calibration"));
     k.read("sensor_gain_Nm_per_V", c.sensor.sensor_gain_Nm_per_V);
     k.read("sensor_offset_Nm", c.sensor.sensor_offset_Nm);
     k.read("autozero_samples", c.sensor.autozero_samples);
+    k.finish();
   }
   if (s.has("faults")) {
-    const Section f(s.node("faults"), s.path("faults"), {"overload_Nm", "max_rate_Nm_per_s"});
+    const Section f(s.node("faults"), s.path("faults"));
     f.read("overload_Nm", c.sensor.overload_Nm);
     f.read("max_rate_Nm_per_s", c.sensor.max_rate_Nm_per_s);
+    f.finish();
   }
   s.read("velocity_filter_s", c.encoder.velocity_filter_s);
   if (s.has("pid")) {
-    const Section p(s.node("pid"), s.path("pid"),
-                    {"kp", "ki", "kd", "output_limit_Nm", "integrator_limit_Nm", "anti_windup",
-                     "back_calculation_gain_per_s"});
+    const Section p(s.node("pid"), s.path("pid"));
     p.read("kp", c.pid.kp);
     p.read("ki", c.pid.ki);
     p.read("kd", c.pid.kd);
     p.read("output_limit_Nm", c.pid.output_limit_Nm);
     p.read("integrator_limit_Nm", c.pid.integrator_limit_Nm);
     p.read("back_calculation_gain_per_s", c.pid.back_calculation_gain_per_s);
-    if (p.has("anti_windup")) {
-      const std::string w = p.node("anti_windup").Scalar();
-      if (w == "clamp") c.pid.anti_windup = AntiWindup::kClamp;
-      else if (w == "back_calculation") c.pid.anti_windup = AntiWindup::kBackCalculation;
-      else fail(p.path("anti_windup"), "must be clamp or back_calculation, got '" + w + "'");
-    }
+    p.read_choice("anti_windup",
+                  {{"clamp", AntiWindup::kClamp}, {"back_calculation", AntiWindup::kBackCalculation}},
+                  c.pid.anti_windup);
+    p.finish();
   }
   if (s.has("limits")) {
-    const Section l(s.node("limits"), s.path("limits"),
-                    {"torque_limit_Nm", "slew_limit_Nm_per_s"});
+    const Section l(s.node("limits"), s.path("limits"));
     l.read("torque_limit_Nm", c.limits.torque_limit_Nm);
     l.read("slew_limit_Nm_per_s", c.limits.slew_limit_Nm_per_s);
+    l.finish();
   }
   if (s.has("supervisor")) {
-    const Section v(s.node("supervisor"), s.path("supervisor"),
-                    {"safe_reaction", "damped_hold_kd", "watchdog_timeout_s"});
-    if (v.has("safe_reaction")) {
-      const std::string r = v.node("safe_reaction").Scalar();
-      if (r == "torque_off") c.supervisor.safe_reaction = SafeReaction::kTorqueOff;
-      else if (r == "damped_hold") c.supervisor.safe_reaction = SafeReaction::kDampedHold;
-      else fail(v.path("safe_reaction"), "must be torque_off or damped_hold, got '" + r + "'");
-    }
+    const Section v(s.node("supervisor"), s.path("supervisor"));
+    v.read_choice("safe_reaction",
+                  {{"torque_off", SafeReaction::kTorqueOff},
+                   {"damped_hold", SafeReaction::kDampedHold}},
+                  c.supervisor.safe_reaction);
     v.read("damped_hold_kd", c.supervisor.damped_hold_kd);
     v.read("watchdog_timeout_s", c.supervisor.watchdog_timeout_s);
+    v.finish();
   }
+  s.finish();
 }
 
 // The firmware names keys relative to ServoConfig; give them their place in the YAML file.
@@ -253,71 +275,65 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
   }
   RigConfig c = base;
   if (root.IsNull()) return c;  // an empty file changes nothing
-  const Section top(root, "",
-                    {"actuator", "rotor", "sensor", "load", "dynamometer", "disturbance",
-                     "encoder", "servo", "q_filter", "sim"});
+  const Section top(root, "");
   if (top.has("actuator")) {
-    const Section a(top.node("actuator"), "actuator", {"num", "den"});
+    const Section a(top.node("actuator"), "actuator");
     a.read("num", c.plant.actuator.num);
     a.read("den", c.plant.actuator.den);
+    a.finish();
   }
   if (top.has("rotor")) {
-    const Section r(top.node("rotor"), "rotor",
-                    {"inertia_kgm2", "viscous_Nms_per_rad", "coulomb_Nm",
-                     "coulomb_velocity_rad_s", "clamped"});
+    const Section r(top.node("rotor"), "rotor");
     r.read("inertia_kgm2", c.plant.rotor.inertia_kgm2);
     r.read("viscous_Nms_per_rad", c.plant.rotor.viscous_Nms_per_rad);
     r.read("coulomb_Nm", c.plant.rotor.coulomb_Nm);
     r.read("coulomb_velocity_rad_s", c.plant.rotor.coulomb_velocity_rad_s);
     r.read("clamped", c.plant.rotor.clamped);
+    r.finish();
   }
   if (top.has("sensor")) {
-    read_sensor(Section(top.node("sensor"), "sensor",
-                        {"stiffness_Nm_per_rad", "damping_Nms_per_rad",
-                         "bending_stiffness_Nm_per_rad", "sensitivity_matrix", "sign_vector",
-                         "gauge_gain_error", "gauge_factor", "excitation_V", "inamp_gain",
-                         "offset_V", "noise_rms_V", "adc_bits", "adc_full_scale_V"}),
-                c.plant.sensor);
+    read_sensor(Section(top.node("sensor"), "sensor"), c.plant.sensor);
   }
   if (top.has("load")) {
-    const Section l(top.node("load"), "load",
-                    {"inertia_kgm2", "mass_kg", "com_m", "axial_offset_m"});
+    const Section l(top.node("load"), "load");
     l.read("inertia_kgm2", c.plant.load.inertia_kgm2);
     l.read("mass_kg", c.plant.load.mass_kg);
     l.read("com_m", c.plant.load.com_m);
     l.read("axial_offset_m", c.plant.load.axial_offset_m);
+    l.finish();
   }
   if (top.has("dynamometer")) {
-    const Section d(top.node("dynamometer"), "dynamometer", {"inertia_kgm2"});
+    const Section d(top.node("dynamometer"), "dynamometer");
     d.read("inertia_kgm2", c.dynamometer_inertia_kgm2);
+    d.finish();
   }
   if (top.has("disturbance")) {
-    const Section d(top.node("disturbance"), "disturbance",
-                    {"rms_Nm", "bandwidth_Hz", "seed", "amplitude_Nm", "start_s"});
+    const Section d(top.node("disturbance"), "disturbance");
     d.read("rms_Nm", c.plant.disturbance.rms_Nm);
     d.read("bandwidth_Hz", c.plant.disturbance.bandwidth_Hz);
     d.read("seed", c.plant.disturbance.seed);
     d.read("amplitude_Nm", c.plant.disturbance.amplitude_Nm);
     d.read("start_s", c.plant.disturbance.start_s);
+    d.finish();
   }
   if (top.has("encoder")) {
-    const Section e(top.node("encoder"), "encoder", {"counts_per_rev"});
+    const Section e(top.node("encoder"), "encoder");
     e.read("counts_per_rev", c.plant.encoder_counts_per_rev);
+    e.finish();
   }
   if (top.has("sim")) {
-    const Section s(top.node("sim"), "sim", {"max_step_s", "noise_seed", "gravity_m_s2"});
+    const Section s(top.node("sim"), "sim");
     s.read("max_step_s", c.plant.max_step_s);
     s.read("noise_seed", c.plant.noise_seed);
     s.read("gravity_m_s2", c.plant.gravity_m_s2);
+    s.finish();
   }
   if (top.has("servo")) {
-    read_servo(Section(top.node("servo"), "servo",
-                       {"rate_Hz", "calibration", "faults", "velocity_filter_s", "pid", "limits",
-                        "supervisor"}),
-               c.servo);
+    read_servo(Section(top.node("servo"), "servo"), c.servo);
   }
   if (top.has("q_filter")) read_q_filter(top.node("q_filter"), "q_filter", c.servo.q_filter,
                                          c.servo.q_prewarp_rad_s);
+  top.finish();
   // One ADC and one encoder: the firmware sees the plant's settings.
   c.servo.sensor.adc_bits = c.plant.sensor.adc_bits;
   c.servo.sensor.adc_full_scale_V = static_cast<float>(c.plant.sensor.adc_full_scale_V);
