@@ -1,7 +1,19 @@
-add_executable(jtf jtf/main.cpp jtf/svg_plot.cpp)
-target_include_directories(jtf PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(jtf PRIVATE jtf_experiments CLI11::CLI11)
+# Host tools. Shared pieces (CSV, transfer functions, errors) in lib/; each tool in its folder
+# with its library and its `jtf` subcommand file.
+add_library(jtf_tools_lib STATIC lib/csv.cpp lib/transfer_function.cpp)
+target_include_directories(jtf_tools_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf_tools_lib PUBLIC Eigen3::Eigen)
+target_compile_options(jtf_tools_lib PRIVATE -Wall -Wextra -Werror)
+
+add_executable(jtf jtf/main.cpp jtf/cmd_sim.cpp jtf/svg_plot.cpp)
+target_include_directories(jtf PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf PRIVATE jtf_experiments jtf_tools_lib CLI11::CLI11)
 target_compile_options(jtf PRIVATE -Wall -Wextra -Werror)
+
+add_subdirectory(sensor)
+add_subdirectory(ident)
+add_subdirectory(design_q)
+add_subdirectory(autotune)
 
 add_executable(jtf_bench bench/bench_main.cpp)
 target_link_libraries(jtf_bench PRIVATE jtf_hal_sim benchmark::benchmark)

@@ -1,0 +1,140 @@
+// `jtf sim <experiment>`: one of the chapter's experiments on the simulated joint, a JSON summary
+// on stdout; `jtf demo`: all of them with and without JTF, a table, CSVs and SVG plots.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "sim/experiments.hpp"
+#include "sim/rig_config.hpp"
+#include "tools/jtf/commands.hpp"
+#include "tools/jtf/svg_plot.hpp"
+
+namespace jtf::tools {
+namespace {
+
+using namespace jtf::sim;
+
+std::vector<double> parse_freqs(const std::string& text) {
+  std::vector<double> freqs;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(v > 0.0) || !std::isfinite(v))
+      throw ConfigError("--freqs: '" + item + "' is not a positive number (rad/s)");
+    freqs.push_back(v);
+  }
+  if (freqs.empty()) throw ConfigError("--freqs: give at least one frequency");
+  return freqs;
+}
+
+void write_plot(const ExperimentResult& r, const std::string& path, const std::string& title) {
+  std::vector<double> t, ref, theta, err, tau_j, tau_cmd, tau_d;
+  for (const TraceRow& row : r.trace) {
+    t.push_back(row.t);
+    ref.push_back(row.theta_ref);
+    theta.push_back(row.theta);
+    err.push_back(row.theta_ref - row.theta);
+    tau_j.push_back(row.tau_joint);
+    tau_cmd.push_back(row.tau_motor_cmd);
+    tau_d.push_back(row.tau_disturbance);
+  }
+  jtf::tools::write_svg_plot(
+      path, title, t,
+      {{"angle [rad]", {{"theta_ref", ref}, {"theta", theta}}},
+       {"error [rad]", {{"theta_ref - theta", err}}},
+       {"torque [N·m]", {{"tau_joint", tau_j}, {"tau_motor_cmd", tau_cmd}, {"tau_dist", tau_d}}}});
+}
+
+RigConfig rig_with_q(RigConfig rig, const std::string& q) {
+  rig.servo.q_filter = parse_q_choice(q);
+  check_rig_config(rig);
+  return rig;
+}
+
+int run_demo(const RigConfig& rig, const std::string& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  std::printf("%-12s %-5s %16s %16s %14s\n", "experiment", "Q", "rms_error_rad", "max_error_rad",
+              "faults");
+  for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
+    for (const std::string& q : {std::string("off"), std::string("one")}) {
+      const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
+      const std::string stem = out_dir + "/" + name + "_q_" + q;
+      write_csv(r, stem + ".csv");
+      write_plot(r, stem + ".svg", name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
+      std::printf("%-12s %-5s %16.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
+                  r.rms_error_rad, r.max_error_rad, static_cast<unsigned>(r.faults));
+    }
+  }
+  const ExperimentResult s0 = run_experiment("sensitivity", rig_with_q(rig, "off"), {});
+  const ExperimentResult s1 = run_experiment("sensitivity", rig_with_q(rig, "one"), {});
+  std::printf("\nsensitivity |theta/tau_J| [rad/N·m]\n%10s %14s %14s %12s\n", "w [rad/s]",
+              "Q = 0", "Q = 1", "ratio [dB]");
+  for (std::size_t i = 0; i < s0.freq_rad_s.size(); ++i)
+    std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
+                s1.magnitude_rad_per_Nm[i],
+                20.0 * std::log10(s1.magnitude_rad_per_Nm[i] / s0.magnitude_rad_per_Nm[i]));
+  std::printf("\nCSV and SVG files in %s/\n", out_dir.c_str());
+  return 0;
+}
+
+struct SimOptions {
+  std::string experiment, config_path, q_choice, csv_path, svg_path, freqs_text = "1,5,10";
+  std::string out_dir = "out";
+  double seconds = 0.0;
+  std::int64_t seed = -1;
+};
+
+RigConfig load_rig(const std::string& config_path) {
+  RigConfig rig = default_rig_config();
+  if (!config_path.empty()) rig = load_rig_config(config_path, rig);
+  return rig;
+}
+
+int run_sim(const SimOptions& o) {
+  RigConfig rig = load_rig(o.config_path);
+  if (!o.q_choice.empty()) rig = rig_with_q(rig, o.q_choice);
+  ExperimentOptions options;
+  options.seconds = o.seconds;
+  if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
+  options.freqs_rad_s = parse_freqs(o.freqs_text);
+  const ExperimentResult r = run_experiment(o.experiment, rig, options);
+  if (!o.csv_path.empty()) write_csv(r, o.csv_path);
+  if (!o.svg_path.empty()) write_plot(r, o.svg_path, o.experiment);
+  std::cout << to_json(r) << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+void add_sim_commands(CLI::App& app, Action& action) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sim = app.add_subcommand("sim", "run one experiment of the chapter's section 7");
+  sim->add_option("experiment", o->experiment, "disturbance | payload | sensitivity")->required();
+  sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
+  sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
+  sim->add_option("--seconds", o->seconds, "duration (0: the experiment's default)");
+  sim->add_option("--seed", o->seed, "disturbance seed");
+  sim->add_option("--csv", o->csv_path, "write the trace as CSV");
+  sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG");
+  sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");
+  sim->callback([o, &action] { action = [o] { return run_sim(*o); }; });
+
+  CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
+  demo->add_option("--config", o->config_path, "YAML rig configuration");
+  demo->add_option("--out", o->out_dir, "folder for the CSV and SVG files");
+  demo->callback([o, &action] {
+    action = [o] { return run_demo(load_rig(o->config_path), o->out_dir); };
+  });
+}
+
+}  // namespace jtf::tools

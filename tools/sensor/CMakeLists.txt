@@ -1,0 +1,2 @@
+# jtf sensor (in progress).
+target_sources(jtf PRIVATE cmd_sensor.cpp)
