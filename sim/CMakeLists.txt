@@ -4,6 +4,7 @@ add_library(jtf_sim STATIC
   disturbance.cpp
   plant.cpp
   plant_config.cpp
+  sensor_rigs.cpp
   state_space.cpp)
 target_include_directories(jtf_sim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(jtf_sim PUBLIC Eigen3::Eigen)

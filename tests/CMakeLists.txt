@@ -19,3 +19,14 @@ jtf_test(test_experiments jtf_experiments)
 add_test(NAME cli_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DSRC=${CMAKE_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+
+# Host tools: each suite is registered once its file exists (tools/<tool>/ defines the library).
+foreach(pair test_sensor_tools:jtf_sensor test_ident:jtf_ident test_design_q:jtf_design_q
+             test_autotune:jtf_autotune)
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+    jtf_test(${name} ${library})
+  endif()
+endforeach()

@@ -9,6 +9,8 @@
 
 #include "sim/experiments.hpp"
 #include "sim/rig_config.hpp"
+#include "sim/sensor_rigs.hpp"
+#include "tools/lib/csv.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
 
@@ -91,8 +93,40 @@ struct SimOptions {
   std::string experiment, config_path, q_choice, csv_path, svg_path, freqs_text = "1,5,10";
   std::string out_dir = "out";
   double seconds = 0.0;
+  double inertia_kgm2 = 0.24;
   std::int64_t seed = -1;
 };
+
+// The sensor rigs of section 4.2: their CSVs are what `jtf sensor calibrate / modal` read.
+int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
+  const SensorConfig& sensor = rig.plant.sensor;
+  if (o.experiment == "static") {
+    StaticTestConfig test;
+    if (o.seed >= 0) test.seed = static_cast<std::uint64_t>(o.seed);
+    const StaticTestData d = run_static_test(sensor, test);
+    if (!o.csv_path.empty())
+      jtf::tools::write_csv(o.csv_path, {"t", "applied_torque_Nm", "applied_bending_Nm", "output_V"},
+                            {d.t, d.applied_torque_Nm, d.applied_bending_Nm, d.output_V});
+    std::cout << "{\"experiment\": \"static\", \"points\": " << d.t.size()
+              << ", \"full_scale_Nm\": " << test.full_scale_Nm
+              << ", \"bending_full_scale_Nm\": " << test.bending_full_scale_Nm << "}" << std::endl;
+    return 0;
+  }
+  HammerTestConfig test;
+  test.inertia_kgm2 = o.inertia_kgm2;
+  if (o.seed >= 0) test.seed = static_cast<std::uint64_t>(o.seed);
+  HammerTestData d;
+  try {
+    d = run_hammer_test(sensor, test);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (!o.csv_path.empty()) jtf::tools::write_csv(o.csv_path, {"t", "output_V"}, {d.t, d.output_V});
+  std::cout << "{\"experiment\": \"hammer\", \"points\": " << d.t.size()
+            << ", \"sample_rate_Hz\": " << test.sample_rate_Hz
+            << ", \"inertia_kgm2\": " << test.inertia_kgm2 << "}" << std::endl;
+  return 0;
+}
 
 RigConfig load_rig(const std::string& config_path) {
   RigConfig rig = default_rig_config();
@@ -102,6 +136,7 @@ RigConfig load_rig(const std::string& config_path) {
 
 int run_sim(const SimOptions& o) {
   RigConfig rig = load_rig(o.config_path);
+  if (o.experiment == "static" || o.experiment == "hammer") return run_sensor_rig(o, rig);
   if (!o.q_choice.empty()) rig = rig_with_q(rig, o.q_choice);
   ExperimentOptions options;
   options.seconds = o.seconds;
@@ -119,7 +154,9 @@ int run_sim(const SimOptions& o) {
 void add_sim_commands(CLI::App& app, Action& action) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sim = app.add_subcommand("sim", "run one experiment of the chapter's section 7");
-  sim->add_option("experiment", o->experiment, "disturbance | payload | sensitivity")->required();
+  sim->add_option("experiment", o->experiment,
+                  "disturbance | payload | sensitivity | static | hammer")->required();
+  sim->add_option("--inertia", o->inertia_kgm2, "hammer: I_zz of the disk on the sensor, kg·m²");
   sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
   sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
   sim->add_option("--seconds", o->seconds, "duration (0: the experiment's default)");

@@ -1,6 +1,185 @@
-// In progress: registers no subcommand yet.
+// `jtf sensor decouple | calibrate | modal | efficiency`: the torque sensor's characterisation
+// (sections 3-4), on rig CSVs or on the sim's (`jtf sim static`, `jtf sim hammer`).
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
 #include "tools/jtf/commands.hpp"
+#include "tools/lib/csv.hpp"
+#include "tools/lib/input_error.hpp"
+#include "tools/sensor/sensor_analysis.hpp"
 
 namespace jtf::tools {
-void add_sensor_command(CLI::App&, Action&) {}
+namespace {
+
+struct SensorOptions {
+  std::string geometry = "four", config_path, csv_path;
+  double spread = 0.01, fs_Hz = 3200.0, inertia_kgm2 = 0.0;
+  double sensitivity_mV_per_Nm = 0.0, stiffness_Nm_per_rad = 0.0;
+  int trials = 10000;
+  std::int64_t seed = 1;
+};
+
+std::string num(double v) {
+  std::ostringstream out;
+  out.precision(9);
+  out << v;
+  return out.str();
+}
+
+GaugeLayout load_layout(const SensorOptions& o) {
+  if (o.config_path.empty()) {
+    if (o.geometry == "four") return four_gauge_layout();
+    if (o.geometry == "six") return six_wing_layout();
+    throw InputError("--geometry: must be four or six, got '" + o.geometry + "'");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(o.config_path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(o.config_path + ": " + e.what());
+  }
+  if (!root.IsMap() || !root["sensitivity_matrix"] || !root["sign_vector"])
+    throw InputError(o.config_path + ": needs sensitivity_matrix and sign_vector");
+  for (const auto& item : root) {
+    const std::string key = item.first.as<std::string>();
+    if (key != "sensitivity_matrix" && key != "sign_vector")
+      throw InputError(o.config_path + ": " + key + ": unknown key");
+  }
+  GaugeLayout layout{o.config_path, {}, {}};
+  try {
+    for (const auto& row : root["sensitivity_matrix"]) {
+      if (row.size() != 6) throw InputError("sensitivity_matrix: each row needs 6 entries");
+      std::array<double, 6> r{};
+      for (std::size_t j = 0; j < 6; ++j) r[j] = row[j].as<double>();
+      layout.sensitivity_matrix.push_back(r);
+    }
+    for (const auto& t : root["sign_vector"]) layout.sign_vector.push_back(t.as<double>());
+  } catch (const YAML::Exception&) {
+    throw InputError(o.config_path + ": sensitivity_matrix and sign_vector must be numbers");
+  }
+  for (const auto& row : layout.sensitivity_matrix)
+    for (double v : row)
+      if (!std::isfinite(v)) throw InputError("sensitivity_matrix: NaN or Inf");
+  if (layout.sensitivity_matrix.empty() ||
+      layout.sign_vector.size() != layout.sensitivity_matrix.size())
+    throw InputError("sign_vector: one entry per gauge (row of sensitivity_matrix)");
+  return layout;
+}
+
+int run_decouple(const SensorOptions& o) {
+  const GaugeLayout layout = load_layout(o);
+  const CrossSensitivityStats stats =
+      monte_carlo_cross_sensitivity(layout, o.spread, o.trials, static_cast<std::uint64_t>(o.seed));
+  const std::array<double, 6> w = bridge_weights(layout);
+  bool decoupled = std::fabs(w[5]) > 0.0;
+  for (std::size_t j = 0; j < 5; ++j) decoupled = decoupled && std::fabs(w[j]) <= 1e-12 * std::fabs(w[5]);
+  static const char* const kNames[5] = {"fx", "fy", "fz", "mx", "my"};
+  std::cout << "{\"layout\": \"" << layout.name << "\", \"gauges\": " << layout.sign_vector.size()
+            << ", \"w\": [";
+  for (std::size_t j = 0; j < 6; ++j) std::cout << (j ? ", " : "") << num(w[j]);
+  std::cout << "], \"decoupled\": " << (decoupled ? "true" : "false");
+  if (layout.name == "four_gauge")  // eq. 2 with section 3.1's C: w6 = 4 c16
+    std::cout << ", \"w6_over_c16\": " << num(w[5] / -layout.sensitivity_matrix[0][5]);
+  std::cout << ", \"spread\": " << num(o.spread) << ", \"trials\": " << o.trials
+            << ", \"cross_sensitivity_pct\": {";
+  for (std::size_t j = 0; j < 5; ++j)
+    std::cout << (j ? ", " : "") << "\"" << kNames[j] << "\": {\"median\": "
+              << num(stats.median_pct[j]) << ", \"p95\": " << num(stats.p95_pct[j]) << "}";
+  std::cout << "}}" << std::endl;
+  return 0;
+}
+
+int run_calibrate(const SensorOptions& o) {
+  const CsvTable table = read_csv(o.csv_path);
+  const Calibration c = calibrate(table.column("applied_torque_Nm"),
+                                  table.column("applied_bending_Nm"), table.column("output_V"));
+  std::cout << "{\"sensitivity_mV_per_Nm\": " << num(c.sensitivity_mV_per_Nm)
+            << ", \"offset_V\": " << num(c.offset_V)
+            << ", \"nonlinearity_pct_fs\": " << num(c.nonlinearity_pct_fs)
+            << ", \"hysteresis_pct_fs\": " << num(c.hysteresis_pct_fs)
+            << ", \"cross_sensitivity_pct\": " << num(c.cross_sensitivity_pct)
+            << ", \"sensor_gain_Nm_per_V\": " << num(1e3 / c.sensitivity_mV_per_Nm)
+            << ", \"full_scale_Nm\": " << num(c.full_scale_Nm)
+            << ", \"torsion_points\": " << c.torsion_points
+            << ", \"bending_points\": " << c.bending_points << "}" << std::endl;
+  return 0;
+}
+
+int run_modal(const SensorOptions& o) {
+  const CsvTable table = read_csv(o.csv_path);
+  const std::vector<double>& t = table.column("t");
+  const std::vector<double>& v = table.column("output_V");
+  if (t.size() >= 2 && std::fabs((t[1] - t[0]) * o.fs_Hz - 1.0) > 1e-3)
+    throw InputError(o.csv_path + ": sample spacing " + num(t[1] - t[0]) + " s does not match --fs");
+  const std::vector<Mode> modes = modal_analysis(v, o.fs_Hz, o.inertia_kgm2);
+  std::cout << "{\"modes\": [";
+  for (std::size_t i = 0; i < modes.size(); ++i)
+    std::cout << (i ? ", " : "") << "{\"freq_Hz\": " << num(modes[i].freq_Hz)
+              << ", \"stiffness_Nm_per_rad\": " << num(modes[i].stiffness_Nm_per_rad)
+              << ", \"axis\": \"" << modes[i].axis << "\"}";
+  std::cout << "], \"inertia_kgm2\": " << num(o.inertia_kgm2) << "}" << std::endl;
+  return 0;
+}
+
+int run_efficiency(const SensorOptions& o) {
+  std::cout << "{\"table\": [";
+  const std::vector<EfficiencyRow> rows = table1();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    std::cout << (i ? ", " : "") << "{\"sensor\": \"" << rows[i].sensor
+              << "\", \"sensitivity_mV_per_Nm\": " << num(rows[i].sensitivity_mV_per_Nm)
+              << ", \"torsional_stiffness_Nm_per_rad\": "
+              << num(rows[i].torsional_stiffness_Nm_per_rad)
+              << ", \"efficiency_V_per_rad\": " << num(rows[i].efficiency_V_per_rad) << "}";
+  std::cout << "]";
+  const bool given = o.sensitivity_mV_per_Nm != 0.0 || o.stiffness_Nm_per_rad != 0.0;
+  if (given) {
+    if (!(o.sensitivity_mV_per_Nm > 0.0) || !(o.stiffness_Nm_per_rad > 0.0) ||
+        !std::isfinite(o.sensitivity_mV_per_Nm * o.stiffness_Nm_per_rad))
+      throw InputError("--sensitivity-mV-per-Nm and --stiffness-Nm-per-rad: both > 0");
+    std::cout << ", \"given\": {\"sensitivity_mV_per_Nm\": " << num(o.sensitivity_mV_per_Nm)
+              << ", \"torsional_stiffness_Nm_per_rad\": " << num(o.stiffness_Nm_per_rad)
+              << ", \"efficiency_V_per_rad\": "
+              << num(structure_efficiency_V_per_rad(o.sensitivity_mV_per_Nm, o.stiffness_Nm_per_rad))
+              << "}";
+  }
+  std::cout << "}" << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+void add_sensor_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<SensorOptions>();
+  CLI::App* sensor = app.add_subcommand("sensor", "torque sensor characterisation");
+  sensor->require_subcommand(1);
+
+  CLI::App* decouple = sensor->add_subcommand("decouple", "w = t^T C and Monte Carlo cross-sensitivity");
+  decouple->add_option("--geometry", o->geometry, "four (section 3.1) or six (six-wing)");
+  decouple->add_option("--config", o->config_path, "YAML: sensitivity_matrix, sign_vector");
+  decouple->add_option("--spread", o->spread, "gauge gain error, relative standard deviation");
+  decouple->add_option("--trials", o->trials, "Monte Carlo trials");
+  decouple->add_option("--seed", o->seed, "Monte Carlo seed");
+  decouple->callback([o, &action] { action = [o] { return run_decouple(*o); }; });
+
+  CLI::App* calibrate_cmd = sensor->add_subcommand("calibrate", "static test: alpha, linearity, hysteresis");
+  calibrate_cmd->add_option("--csv", o->csv_path, "t, applied_torque_Nm, applied_bending_Nm, output_V")
+      ->required();
+  calibrate_cmd->callback([o, &action] { action = [o] { return run_calibrate(*o); }; });
+
+  CLI::App* modal = sensor->add_subcommand("modal", "hammer test: modes and stiffnesses");
+  modal->add_option("--csv", o->csv_path, "t, output_V")->required();
+  modal->add_option("--fs", o->fs_Hz, "sample rate, Hz");
+  modal->add_option("--inertia", o->inertia_kgm2, "I_zz of the disk, kg·m²")->required();
+  modal->callback([o, &action] { action = [o] { return run_modal(*o); }; });
+
+  CLI::App* efficiency = sensor->add_subcommand("efficiency", "eq. 4 and Table 1");
+  efficiency->add_option("--sensitivity-mV-per-Nm", o->sensitivity_mV_per_Nm, "a sensor's sensitivity");
+  efficiency->add_option("--stiffness-Nm-per-rad", o->stiffness_Nm_per_rad, "its torsional stiffness");
+  efficiency->callback([o, &action] { action = [o] { return run_efficiency(*o); }; });
+}
+
 }  // namespace jtf::tools
