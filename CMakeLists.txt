@@ -35,6 +35,7 @@ target_compile_options(jtf_core_flags INTERFACE
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+add_subdirectory(hal/loopback)
 
 option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
 if(JTF_HOST)
