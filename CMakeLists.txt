@@ -34,6 +34,7 @@ target_compile_options(jtf_core_flags INTERFACE
   -fno-exceptions -fno-rtti)
 
 add_subdirectory(firmware)
+add_subdirectory(firmware/cia402)
 add_subdirectory(hal)
 add_subdirectory(hal/loopback)
 
@@ -45,6 +46,7 @@ if(JTF_HOST)
   find_package(benchmark REQUIRED)
   add_subdirectory(sim)
   add_subdirectory(hal/sim)
+  add_subdirectory(sim/cia402)
   add_subdirectory(tools)
   enable_testing()
   add_subdirectory(tests)

@@ -22,7 +22,7 @@ add_test(NAME cli_rejects_bad_input
 
 # Host tools: each suite is registered once its file exists (tools/<tool>/ defines the library).
 foreach(pair test_sensor_tools:jtf_sensor test_ident:jtf_ident test_design_q:jtf_design_q
-             test_autotune:jtf_autotune)
+             test_autotune:jtf_autotune test_cia402:jtf_sim_cia402 test_can_protocol:jtf_can_sim)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 name)
   list(GET parts 1 library)
