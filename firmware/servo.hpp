@@ -78,5 +78,8 @@ CommandResult servo_set_position(Servo& servo, const PositionSetpoint& setpoint)
 CommandResult servo_set_torque(Servo& servo, float tau_Nm);
 CommandResult servo_set_jtf(Servo& servo, bool enabled);
 void servo_clear_faults(Servo& servo);
+// Puts a biquad cascade in force as Q directly (e.g. written over CAN): every section must be
+// finite and stable (|a2| < 1, |a1| < 1 + a2); otherwise nothing changes.
+CommandResult servo_set_q_biquads(Servo& servo, const BiquadCascade& q_filter);
 
 }  // namespace jtf

@@ -10,6 +10,15 @@ namespace {
 
 bool finite(float x) { return std::isfinite(x); }
 
+bool same_tf(const ContinuousTf& a, const ContinuousTf& b) {
+  if (a.num_len != b.num_len || a.den_len != b.den_len) return false;
+  for (int i = 0; i < a.num_len; ++i)
+    if (a.num[i] != b.num[i]) return false;
+  for (int i = 0; i < a.den_len; ++i)
+    if (a.den[i] != b.den[i]) return false;
+  return true;
+}
+
 // The u that keeps tau_Md continuous if the loop took over now (bumpless transfer).
 float u_for_continuity(const Servo& s) {
   return s.tau_motor_cmd_Nm - (s.jtf_enabled ? s.q_feedforward_Nm : 0.0f);
@@ -61,11 +70,32 @@ ConfigStatus servo_configure(Servo& s, const ServoConfig& config) {
       config.encoder.counts_per_rev != s.config.encoder.counts_per_rev;
   if (needs_disabled && s.mode != Mode::kDisabled)
     return {false, "servo", "rate, ADC or encoder settings change only while disabled"};
+  // Q biquads set directly (servo_set_q_biquads) stay in force unless Q(s) itself changes.
+  const bool q_changed = !same_tf(config.q_filter, s.config.q_filter) ||
+                         config.q_prewarp_rad_s != s.config.q_prewarp_rad_s ||
+                         config.rate_Hz != s.config.rate_Hz;
   s.config = config;
   s.dt_s = 1.0f / config.rate_Hz;
-  s.q_filter = q;
-  s.q_state = BiquadState{};  // a new Q starts from rest
+  if (q_changed) {
+    s.q_filter = q;
+    s.q_state = BiquadState{};  // a new Q starts from rest
+  }
   return status;
+}
+
+CommandResult servo_set_q_biquads(Servo& s, const BiquadCascade& q) {
+  if (q.count < 0 || q.count > kMaxBiquads) return CommandResult::kOutOfRange;
+  if (!finite(q.gain)) return CommandResult::kNotFinite;
+  for (int i = 0; i < q.count; ++i) {
+    const Biquad& b = q.section[i];
+    for (float v : {b.b0, b.b1, b.b2, b.a1, b.a2})
+      if (!finite(v)) return CommandResult::kNotFinite;
+    // Poles of z^2 + a1 z + a2 inside the unit circle (the stability triangle).
+    if (!(std::fabs(b.a2) < 1.0f && std::fabs(b.a1) < 1.0f + b.a2)) return CommandResult::kOutOfRange;
+  }
+  s.q_filter = q;
+  s.q_state = BiquadState{};
+  return CommandResult::kOk;
 }
 
 CommandResult servo_set_mode(Servo& s, Mode mode) {

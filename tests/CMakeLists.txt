@@ -28,5 +28,6 @@ foreach(pair test_sensor_tools:jtf_sensor test_ident:jtf_ident test_design_q:jtf
   list(GET parts 1 library)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     jtf_test(${name} ${library})
+    target_compile_definitions(${name} PRIVATE JTF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()

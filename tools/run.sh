@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev)
+          libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
+          libsocketcan-dev pkg-config can-utils)
 
 install_missing() {
   local missing=()

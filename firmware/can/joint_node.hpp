@@ -1,0 +1,58 @@
+// The joint's node on the robot bus: decodes commands into servo calls, answers parameter
+// requests, rejects bad frames with an ERROR frame and a counter (never touching the setpoint
+// or the mode), and sends telemetry and a sequenced heartbeat at their rates.
+// Frames for other nodes are normal traffic on a shared bus: they are counted, not answered.
+#pragma once
+#include <cstdint>
+
+#include "firmware/biquad.hpp"
+#include "firmware/servo.hpp"
+#include "hal/can.hpp"
+
+namespace jtf::can {
+
+struct JointNode;
+// Persists the configuration (board: flash; Linux: a file). Returns false on failure.
+using SaveConfigFn = bool (*)(void* context, const Servo& servo, const JointNode& node);
+
+struct JointNode {
+  std::uint8_t node_id = 1;
+  float telemetry_rate_Hz = 100.0f;   // 0: off
+  float heartbeat_rate_Hz = 10.0f;    // 0: off
+  Mode selected_mode = Mode::kPosition;  // what "enable" starts
+  BiquadCascade pending_q;            // Q biquads written over CAN, until q.commit
+
+  std::uint32_t ticks_to_telemetry = 0, ticks_to_heartbeat = 0;
+  std::uint16_t heartbeat_sequence = 0;
+  std::uint32_t frames_accepted = 0;
+  std::uint16_t frames_rejected = 0;  // reported in ERROR frames
+  std::uint32_t frames_other_nodes = 0;
+  std::uint32_t transmit_failures = 0;
+
+  SaveConfigFn save_config = nullptr;
+  void* save_context = nullptr;
+};
+
+inline constexpr int kMaxFramesPerTick = 16;  // bound on the work of joint_node_tick
+
+// Sets the node id (1..63) and copies the servo's Q into the pending cascade.
+bool joint_node_init(JointNode& node, std::uint8_t node_id, const Servo& servo);
+
+// One received frame.
+void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame,
+                       hal::CanBus& bus);
+
+// Once per servo tick: at most kMaxFramesPerTick received frames, then telemetry and heartbeat
+// when due.
+void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus);
+
+// Parameter access (parameters.hpp); `value` in SI units.
+std::uint8_t joint_node_read_param(const JointNode& node, const Servo& servo,
+                                   std::uint16_t index, float& value);
+std::uint8_t joint_node_write_param(JointNode& node, Servo& servo, std::uint16_t index,
+                                    float value);
+
+// The heartbeat's and telemetry's flags byte.
+std::uint8_t joint_node_flags(const Servo& servo);
+
+}  // namespace jtf::can

@@ -1,0 +1,9 @@
+# Host-side text forms of the robot-bus protocol (DBC, doc tables, frame decoding).
+add_library(jtf_can_tools STATIC can_text.cpp)
+target_link_libraries(jtf_can_tools PUBLIC jtf_can)
+target_include_directories(jtf_can_tools PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(jtf_can_tools PRIVATE -Wall -Wextra -Werror)
+
+# What the protocol tests link: the node, the in-process bus, the sim joint, the text forms.
+add_library(jtf_can_sim INTERFACE)
+target_link_libraries(jtf_can_sim INTERFACE jtf_can_tools jtf_hal_loopback jtf_hal_sim)

@@ -1,0 +1,21 @@
+// What moves the simulated joint under jointd: the sim HAL directly (--drive sim) or a CiA 402
+// drive over SocketCAN (--drive canopen:IFACE, with the simulated drive on the same bus).
+#pragma once
+#include <memory>
+#include <string>
+
+#include "hal/sim/sim_joint.hpp"
+
+namespace jtf::tools {
+
+class Drive {
+ public:
+  virtual ~Drive() = default;
+  virtual void tick() = 0;  // one servo tick and one servo period of the plant
+};
+
+// nullptr and `error` for an unknown spec or a bus that cannot be opened.
+std::unique_ptr<Drive> make_drive(const std::string& spec, hal::sim::SimJoint& joint,
+                                  std::string& error);
+
+}  // namespace jtf::tools

@@ -1,0 +1,133 @@
+// jointd: the joint firmware running on Linux. The servo core and the robot-bus node run at the
+// servo rate on a fixed-rate loop; the plant is the simulated joint (--drive sim, default) or a
+// CiA 402 drive on a second bus (--drive canopen:IFACE).
+//   jointd --can vcan0 --node 1 [--drive sim|canopen:vcan1] [--config FILE] [--seconds T]
+//          [--realtime] [--lock-memory] [--measure-jitter SECONDS] [--save-path FILE]
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "firmware/can/joint_node.hpp"
+#include "hal/linux/loop_runner.hpp"
+#include "hal/linux/socketcan.hpp"
+#include "hal/sim/sim_joint.hpp"
+#include "sim/rig_config.hpp"
+#include "tools/jointd/drive.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct SaveTarget {
+  std::string path;
+};
+
+// SAVE_CONFIG: the servo's tunable parameters as a YAML fragment jointd --config reads back.
+bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNode&) {
+  const auto* target = static_cast<const SaveTarget*>(context);
+  std::ofstream out(target->path);
+  if (!out) return false;
+  const jtf::ServoConfig& c = servo.config;
+  out << "servo:\n  pid: {kp: " << c.pid.kp << ", ki: " << c.pid.ki << ", kd: " << c.pid.kd
+      << ", output_limit_Nm: " << c.pid.output_limit_Nm
+      << ", integrator_limit_Nm: " << c.pid.integrator_limit_Nm << "}\n"
+      << "  limits: {torque_limit_Nm: " << c.limits.torque_limit_Nm
+      << ", slew_limit_Nm_per_s: " << c.limits.slew_limit_Nm_per_s << "}\n"
+      << "  supervisor: {safe_reaction: "
+      << (c.supervisor.safe_reaction == jtf::SafeReaction::kDampedHold ? "damped_hold" : "torque_off")
+      << ", damped_hold_kd: " << c.supervisor.damped_hold_kd
+      << ", watchdog_timeout_s: " << c.supervisor.watchdog_timeout_s << "}\n"
+      << "  calibration: {sensor_gain_Nm_per_V: " << c.sensor.sensor_gain_Nm_per_V << "}\n";
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointd: the JTF joint firmware on Linux (SocketCAN)"};
+  std::string interface = "vcan0", drive_spec = "sim", config_path, save_path;
+  int node_id = 1;
+  double seconds = 0.0, jitter_seconds = 0.0;
+  bool realtime = false, lock_memory = false;
+  app.add_option("--can", interface, "robot bus interface");
+  app.add_option("--node", node_id, "node id 1..63")->check(CLI::Range(1, 63));
+  app.add_option("--drive", drive_spec, "sim | canopen:IFACE");
+  app.add_option("--config", config_path, "YAML rig configuration");
+  app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
+  app.add_flag("--realtime", realtime, "SCHED_FIFO priority 80");
+  app.add_flag("--lock-memory", lock_memory, "mlockall");
+  app.add_option("--measure-jitter", jitter_seconds,
+                 "run this long, then print wake-up latency percentiles (cf. cyclictest)");
+  app.add_option("--save-path", save_path, "where SAVE_CONFIG writes (default jointd-NODE.yaml)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (jitter_seconds > 0.0) seconds = jitter_seconds;
+
+  jtf::sim::RigConfig rig = jtf::sim::default_rig_config();
+  std::unique_ptr<jtf::hal::sim::SimJoint> joint;
+  std::unique_ptr<jtf::tools::Drive> drive;
+  std::string error;
+  try {
+    if (!config_path.empty()) rig = jtf::sim::load_rig_config(config_path, rig);
+    joint = std::make_unique<jtf::hal::sim::SimJoint>(rig.plant, rig.servo);
+    drive = jtf::tools::make_drive(drive_spec, *joint, error);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  if (!drive) {
+    std::cerr << "error: --drive: " << error << "\n";
+    return 2;
+  }
+
+  jtf::hal::linux_can::SocketCan bus;
+  // Kernel filters: standard data frames for this node and for the broadcast node 0.
+  const std::uint32_t mask = 0x3Fu | 0x80000000u | 0x40000000u;
+  const jtf::hal::linux_can::CanFilter filters[2] = {{static_cast<std::uint32_t>(node_id), mask},
+                                                      {0u, mask}};
+  if (!bus.open(interface, filters, 2, error)) {
+    std::cerr << "error: " << error << "\n";
+    return 2;
+  }
+  jtf::can::JointNode node;
+  jtf::can::joint_node_init(node, static_cast<std::uint8_t>(node_id), joint->servo);
+  SaveTarget save_target{save_path.empty() ? "jointd-" + std::to_string(node_id) + ".yaml" : save_path};
+  node.save_config = save_config;
+  node.save_context = &save_target;
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  jtf::hal::linux_loop::LoopRunner loop;
+  jtf::hal::linux_loop::LoopOptions options;
+  options.rate_Hz = static_cast<double>(rig.servo.rate_Hz);
+  options.realtime = realtime;
+  options.lock_memory = lock_memory;
+  std::string loop_warning;
+  if (!loop.start(options, loop_warning)) std::cerr << "warning: " << loop_warning << "\n";
+  std::cerr << "jointd: node " << node_id << " on " << interface << ", " << options.rate_Hz
+            << " Hz, drive " << drive_spec << std::endl;
+
+  const auto ticks_limit = static_cast<std::uint64_t>(seconds * options.rate_Hz);
+  std::uint64_t bus_off_wait = 0;
+  while (!g_stop && (ticks_limit == 0 || loop.ticks() < ticks_limit)) {
+    loop.wait_next();
+    if (bus.bus_off() && ++bus_off_wait % 1000 == 0) bus.restart();  // retry about once a second
+    jtf::can::joint_node_tick(node, joint->servo, bus);
+    drive->tick();  // the servo tick with the drive's motor/encoder, then the plant
+  }
+  const auto& s = bus.stats();
+  std::cerr << "jointd: stopped after " << loop.ticks() << " ticks; frames accepted "
+            << node.frames_accepted << ", rejected " << node.frames_rejected << ", other nodes "
+            << node.frames_other_nodes << ", bus errors " << s.error_frames << ", bus-off "
+            << s.bus_off_events << std::endl;
+  if (jitter_seconds > 0.0)
+    std::cout << jtf::hal::linux_loop::format_latency(loop.stats()) << std::endl;
+  return 0;
+}
