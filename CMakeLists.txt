@@ -10,6 +10,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Host and board builds must compute the same bits: never contract a*b+c into an FMA.
 add_compile_options(-ffp-contract=off)
 
+option(JTF_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(JTF_FUZZ)  # coverage instrumentation and sanitizers for every library the fuzzers link
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 option(JTF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(JTF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -38,6 +44,11 @@ add_subdirectory(firmware/can)
 add_subdirectory(firmware/cia402)
 add_subdirectory(hal)
 add_subdirectory(hal/loopback)
+
+if(JTF_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
 
 option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
 if(JTF_HOST)

@@ -2,15 +2,17 @@
 # The project's two commands:
 #   tools/run.sh demo   run the chapter's experiments on the simulated joint, print a table,
 #                       write CSVs and SVG plots under out/
-#   tools/run.sh test   build and run every test (ctest); non-zero exit on any failure
-# Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan)
+#   tools/run.sh test   build and run every test (ctest): the host suites, the fuzz targets
+#                       briefly; non-zero exit on any failure
+# Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
+#       fuzz [seconds] (each libFuzzer target for longer, default 120 s)
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
-          libsocketcan-dev pkg-config can-utils)
+          libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev)
 
 install_missing() {
   local missing=()
@@ -39,6 +41,16 @@ case "$cmd" in
     install_missing
     build host
     ctest --preset host -j "$(nproc)"
+    build fuzz
+    ctest --preset fuzz
+    ;;
+  fuzz)
+    install_missing
+    build fuzz
+    for target in build/fuzz/bin/fuzz_*; do
+      mkdir -p "build/fuzz/corpus/$(basename "$target")"
+      "$target" -max_total_time="${2:-120}" -max_len=4096 "build/fuzz/corpus/$(basename "$target")"
+    done
     ;;
   asan)
     install_missing
@@ -55,5 +67,5 @@ case "$cmd" in
     build host >/dev/null
     build/host/bin/jtf_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
     ;;
-  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench" >&2; exit 2 ;;
+  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench|fuzz [seconds]" >&2; exit 2 ;;
 esac
