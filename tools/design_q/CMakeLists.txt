@@ -1,2 +1,28 @@
-# jtf design_q (in progress).
+# jtf design-q: the H-infinity optimal JTF filter Q(s) of eq. 28.
+#
+# License isolation: SLICOT (GPL-2+) is linked only by jtf_slicot (slicot/), and jtf_slicot only
+# by jtf_design_q (PRIVATE, so its include path and SLICOT::SLICOT do not spread as usage
+# requirements). firmware/ and hal/ never link either.
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(SLICOT REQUIRED)
+
+add_library(jtf_slicot STATIC slicot/slicot.cpp)
+target_include_directories(jtf_slicot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf_slicot PUBLIC Eigen3::Eigen PRIVATE SLICOT::SLICOT)
+target_compile_options(jtf_slicot PRIVATE -Wall -Wextra -Werror)
+
+add_library(jtf_design_q STATIC
+  design_q.cpp
+  hinf.cpp
+  report.cpp
+  spec.cpp
+  state_space.cpp
+  weighted_norm.cpp)
+target_include_directories(jtf_design_q PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf_design_q
+  PUBLIC jtf_tools_lib jtf_firmware Eigen3::Eigen yaml-cpp
+  PRIVATE jtf_slicot)
+target_compile_options(jtf_design_q PRIVATE -Wall -Wextra -Werror)
+
 target_sources(jtf PRIVATE cmd_design_q.cpp)
+target_link_libraries(jtf PRIVATE jtf_design_q)

@@ -1,0 +1,138 @@
+#include "tools/design_q/spec.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "tools/design_q/weighted_norm.hpp"
+#include "tools/lib/input_error.hpp"
+
+namespace jtf::tools {
+namespace {
+
+double number(const YAML::Node& n, const std::string& key) {
+  double v = 0.0;
+  try {
+    if (!n.IsScalar()) throw InputError(key + ": must be a number");
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(key + ": not a number ('" + n.Scalar() + "')");
+  }
+  if (!std::isfinite(v)) throw InputError(key + ": NaN or Inf");
+  return v;
+}
+
+std::vector<double> numbers(const YAML::Node& n, const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0) throw InputError(key + ": must be a non-empty list");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+void reject_unknown(const YAML::Node& map, const std::set<std::string>& known,
+                    const std::string& prefix) {
+  for (const auto& item : map) {
+    const std::string k = item.first.as<std::string>();
+    if (!known.count(k)) throw InputError(prefix + k + ": unknown key");
+  }
+}
+
+TransferFunction read_tf(const YAML::Node& n, const std::string& key) {
+  if (!n.IsMap()) throw InputError(key + ": must be {num: [...], den: [...]}");
+  reject_unknown(n, {"num", "den"}, key + ".");
+  if (!n["num"] || !n["den"]) throw InputError(key + ": needs both num and den");
+  TransferFunction tf{numbers(n["num"], key + ".num"), numbers(n["den"], key + ".den")};
+  require_stable_proper(tf, key);
+  if (std::all_of(tf.num.begin(), tf.num.end(), [](double c) { return c == 0.0; }))
+    throw InputError(key + ".num: identically zero");
+  return tf;
+}
+
+// D12 = [-W1(inf) H(inf); W2(inf)] must have full column rank (SB10FD assumption A2), and Q
+// is to roll off where W2 is large: W2 bi-proper, with no zero on the imaginary axis.
+void require_biproper(const TransferFunction& w2, const std::string& key) {
+  if (trim(w2.num).size() != trim(w2.den).size())
+    throw InputError(key + ": must be bi-proper (num and den of equal degree), so that "
+                           "D12 = [-W1(inf) H(inf); W2(inf)] has full column rank for SB10FD");
+  for (const auto& z : roots(w2.num))
+    if (std::abs(z.real()) <= 1e-12 * std::max(1.0, std::abs(z)))
+      throw InputError(key + ".num: a zero on the imaginary axis");
+}
+
+}  // namespace
+
+TransferFunction w1_from_compliance(const TransferFunction& g) {
+  const Polynomial num = trim(g.num);
+  std::vector<std::complex<double>> zeros = roots(num);
+  for (auto& z : zeros)
+    if (z.real() > 0.0) z = -std::conj(z);  // |j w - z| = |j w + conj(z)|: same magnitude
+  std::vector<std::complex<double>> poly{num[0]};
+  for (const auto& z : zeros) {
+    std::vector<std::complex<double>> next(poly.size() + 1, 0.0);
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      next[i] += poly[i];
+      next[i + 1] -= poly[i] * z;
+    }
+    poly = next;
+  }
+  Polynomial mirrored;
+  for (const auto& c : poly) mirrored.push_back(c.real());
+  double lowest = 0.0;
+  for (auto it = mirrored.rbegin(); it != mirrored.rend() && lowest == 0.0; ++it) lowest = *it;
+  const double norm = grid_norm(g);  // frequency_grid() includes DC
+  return {scale(mirrored, (lowest < 0.0 ? -1.0 : 1.0) / norm), g.den};
+}
+
+DesignSpec parse_design_spec(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(std::string("spec: yaml: ") + e.what());
+  }
+  if (!root.IsMap()) throw InputError("spec: must be a map with at least the key H");
+  reject_unknown(root, {"H", "W1", "G", "W2", "rate_Hz", "freqs_rad_s"}, "");
+  DesignSpec spec;
+  if (!root["H"]) throw InputError("H: missing (the actuator dynamics H(s) is required)");
+  spec.h = read_tf(root["H"], "H");
+  if (root["W1"] && root["G"]) throw InputError("G: give W1 or G, not both");
+  if (root["W1"]) {
+    spec.w1 = read_tf(root["W1"], "W1");
+  } else if (root["G"]) {
+    spec.w1 = w1_from_compliance(read_tf(root["G"], "G"));
+    spec.w1_from_g = true;
+  } else {
+    throw InputError("W1: missing (give W1 or the compliance G it is made from)");
+  }
+  if (root["W2"]) spec.w2 = read_tf(root["W2"], "W2");
+  require_biproper(spec.w2, "W2");
+  if (root["rate_Hz"]) {
+    spec.rate_Hz = number(root["rate_Hz"], "rate_Hz");
+    if (!(spec.rate_Hz > 0.0)) throw InputError("rate_Hz: must be > 0");
+  }
+  if (root["freqs_rad_s"]) {
+    spec.freqs_rad_s = numbers(root["freqs_rad_s"], "freqs_rad_s");
+    for (double w : spec.freqs_rad_s)
+      if (!(w > 0.0)) throw InputError("freqs_rad_s: every frequency must be > 0");
+  }
+  if (trim(spec.h.den).size() + trim(spec.w1.den).size() + trim(spec.w2.den).size() == 3)
+    throw InputError("H: H, W1 and W2 all constant: the generalized plant of eq. 28 has no "
+                     "state, which SB10FD cannot solve");
+  return spec;
+}
+
+DesignSpec load_design_spec(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_design_spec(text.str());
+}
+
+}  // namespace jtf::tools
