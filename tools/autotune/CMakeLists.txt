@@ -1,2 +1,7 @@
-# jtf autotune (in progress).
+# jtf autotune: the identify -> design -> verify chain on the simulated joint.
+add_library(jtf_autotune STATIC autotune.cpp)
+target_link_libraries(jtf_autotune PUBLIC jtf_ident jtf_design_q jtf_experiments)
+target_compile_options(jtf_autotune PRIVATE -Wall -Wextra -Werror)
+
 target_sources(jtf PRIVATE cmd_autotune.cpp)
+target_link_libraries(jtf PRIVATE jtf_autotune)

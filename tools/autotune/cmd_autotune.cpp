@@ -1,6 +1,34 @@
-// In progress: registers no subcommand yet.
+// `jtf autotune [--config FILE] [--out Q.yaml]`: identify, design, load and verify Q on the sim.
+#include <iostream>
+#include <memory>
+
+#include "tools/autotune/autotune.hpp"
 #include "tools/jtf/commands.hpp"
 
 namespace jtf::tools {
-void add_autotune_command(CLI::App&, Action&) {}
+
+void add_autotune_command(CLI::App& app, Action& action) {
+  struct Options {
+    std::string config_path, out_path;
+    AutotuneOptions autotune;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("autotune", "identify H and G, design Q, verify it (sim)");
+  cmd->add_option("--config", o->config_path, "YAML rig configuration");
+  cmd->add_option("--out", o->out_path, "write the designed Q as Q.yaml");
+  cmd->add_option("--ident-seconds", o->autotune.ident_seconds, "each identification run");
+  cmd->add_option("--ident-bandwidth-Hz", o->autotune.ident_bandwidth_Hz, "its disturbance band");
+  cmd->add_option("--order-g", o->autotune.order_g, "denominator order of the G fit");
+  cmd->callback([o, &action] {
+    action = [o] {
+      sim::RigConfig rig = sim::default_rig_config();
+      if (!o->config_path.empty()) rig = sim::load_rig_config(o->config_path, rig);
+      const AutotuneResult r = autotune(rig, o->autotune);
+      if (!o->out_path.empty()) write_q_file(o->out_path, q_yaml(r.spec, r.design));
+      std::cout << autotune_json(r) << std::endl;
+      return 0;
+    };
+  });
+}
+
 }  // namespace jtf::tools
