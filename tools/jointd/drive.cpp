@@ -1,8 +1,17 @@
 #include "tools/jointd/drive.hpp"
 
+#include "firmware/cia402/cia402_master.hpp"
+#include "hal/linux/socketcan.hpp"
+#include "sim/cia402/sim_drive.hpp"
+
 namespace jtf::tools {
 namespace {
 
+double period_s(const hal::sim::SimJoint& joint) {
+  return 1.0 / static_cast<double>(joint.servo.config.rate_Hz);
+}
+
+// --drive sim: the sim HAL moves the plant directly.
 class SimDrive final : public Drive {
  public:
   explicit SimDrive(hal::sim::SimJoint& joint) : joint_(joint) {}
@@ -12,12 +21,61 @@ class SimDrive final : public Drive {
   hal::sim::SimJoint& joint_;
 };
 
+// --drive canopen:IFACE: the servo's motor and encoder are the CiA 402 master on IFACE; the
+// simulated drive (node 1 of the drive bus) sits on the same interface through its own socket,
+// so every frame between them crosses the kernel's SocketCAN.
+class CanopenDrive final : public Drive {
+ public:
+  explicit CanopenDrive(hal::sim::SimJoint& joint)
+      : joint_(joint),
+        master_(master_bus_, cia402::MasterConfig{}),
+        drive_(drive_bus_, joint.plant, drive_config(joint)),
+        hal_{joint.bridge_adc, master_, master_} {}
+
+  bool open(const std::string& interface, std::string& error) {
+    if (!master_bus_.open(interface, nullptr, 0, error)) return false;
+    if (!drive_bus_.open(interface, nullptr, 0, error)) return false;
+    master_.start();
+    return true;
+  }
+
+  void tick() override {
+    // The servo core cannot see the master's faults through hal::MotorCommand: disable it
+    // while the drive is unavailable so that its integral does not wind up against zero torque.
+    if (master_.faults() != 0 && joint_.servo.mode != Mode::kDisabled)
+      servo_set_mode(joint_.servo, Mode::kDisabled);
+    servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
+    master_.tick();
+    drive_.tick(period_s(joint_));
+    joint_.plant.advance(period_s(joint_));
+  }
+
+ private:
+  static sim::cia402::SimDriveConfig drive_config(const hal::sim::SimJoint& joint) {
+    sim::cia402::SimDriveConfig c;
+    c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
+    return c;
+  }
+
+  hal::sim::SimJoint& joint_;
+  hal::linux_can::SocketCan master_bus_, drive_bus_;
+  cia402::Cia402Master master_;
+  sim::cia402::SimCia402Drive drive_;
+  hal::ServoHal hal_;
+};
+
 }  // namespace
 
 std::unique_ptr<Drive> make_drive(const std::string& spec, hal::sim::SimJoint& joint,
                                   std::string& error) {
   if (spec == "sim") return std::make_unique<SimDrive>(joint);
-  error = "unknown drive '" + spec + "' (sim, or canopen:IFACE once built)";
+  const std::string prefix = "canopen:";
+  if (spec.rfind(prefix, 0) == 0 && spec.size() > prefix.size()) {
+    auto drive = std::make_unique<CanopenDrive>(joint);
+    if (!drive->open(spec.substr(prefix.size()), error)) return nullptr;
+    return drive;
+  }
+  error = "unknown drive '" + spec + "' (sim or canopen:IFACE)";
   return nullptr;
 }
 

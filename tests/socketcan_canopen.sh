@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# SocketCAN integration test of the drive bus: jointd --drive canopen:vcan1 brings the simulated
+# CiA 402 drive up over vcan1 (NMT, SDO set-up, SYNC + PDOs) and tracks a position setpoint
+# given on the robot bus vcan0. Run it through tools/vcan-run.sh.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+bin=${JTF_BIN:-$repo/build/host/bin}
+work=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; cat "$work/jointd.log" >&2 || true; exit 1; }
+wait_for() {
+  local limit=$1; shift
+  local end=$((SECONDS + limit))
+  until "$@"; do
+    ((SECONDS < end)) || return 1
+    sleep 0.1
+  done
+}
+decoded() { "$bin/jointctl" decode < "$work/robot.log"; }
+last_theta() { decoded | grep "node 1 TELEMETRY_MOTION" | tail -1 | sed 's/.*theta=\([^ ]*\).*/\1/'; }
+theta_near() { awk -v t="$(last_theta)" -v want="$1" 'BEGIN { d = t - want; exit !(t != "" && d < 0.02 && d > -0.02) }'; }
+zeroed() { decoded | grep "node 1 HEARTBEAT" | tail -1 | grep -Eq 'flags=(4|5|6|7) '; }
+# The drive bus: the controlword of RPDO1 (0x201) reached 0x0F (operation enabled).
+drive_enabled() { grep -q " 201#0F00" "$work/drive.log"; }
+
+cat > "$work/rig.yaml" <<'YAML'
+servo: {rate_Hz: 1000, calibration: {autozero_samples: 100}}
+YAML
+candump -L vcan0 > "$work/robot.log" &
+pids+=($!)
+candump -L vcan1 > "$work/drive.log" &
+pids+=($!)
+sleep 0.5
+"$bin/jointd" --can vcan0 --node 1 --drive canopen:vcan1 --config "$work/rig.yaml" \
+  > "$work/jointd.log" 2>&1 &
+jointd=$!
+pids+=($jointd)
+wait_for 30 drive_enabled || fail "the drive never reached operation enabled (RPDO 0x0F)"
+grep -q " 000#8101" "$work/drive.log" || fail "no NMT reset node for the drive"
+grep -q " 701#00" "$work/drive.log" || fail "no boot-up from the drive"
+grep -q " 601#2F606000" "$work/drive.log" || fail "no SDO download of 0x6060 (mode)"
+grep -q " 000#0101" "$work/drive.log" || fail "no NMT start"
+grep -q " 080#" "$work/drive.log" || fail "no SYNC"
+echo "ok: drive up over vcan1 (NMT reset, boot-up, SDO mode 10, NMT start, SYNC, 0x06-0x07-0x0F)"
+wait_for 30 zeroed || fail "the torque sensor's auto-zero did not finish"
+cansend vcan0 041#01
+cansend vcan0 081#0000003F00000000
+wait_for 60 theta_near 0.5 || fail "no tracking through the drive (last theta $(last_theta))"
+echo "ok: tracked 0.5 rad through the CiA 402 drive (theta $(last_theta))"
+cansend vcan0 041#00
+kill -TERM "$jointd"
+wait "$jointd" || fail "jointd exited with an error"
+echo "PASS: jointd with the CiA 402 drive on SocketCAN"
