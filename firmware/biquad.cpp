@@ -1,9 +1,11 @@
 // Biquad cascade runtime and its Tustin design from num(s)/den(s): the JTF filter Q(s) of eq. 26
 // of the reference chapter, realised as a discrete cascade through the bilinear (Tustin) map
-//   s = c (z - 1) / (z + 1),  c = 2 rate_Hz,  or  c = w_p / tan(w_p / (2 rate_Hz)) (pre-warped).
+//   s = c (z - 1) / (z + 1) = c d / (2 + d),  d = z - 1,
+//   c = 2 rate_Hz,  or  c = w_p / tan(w_p / (2 rate_Hz)) (pre-warped).
 // Design: validate; factor num and den in the s-plane (companion-matrix eigenvalues in double,
 // fixed-size Eigen storage, no heap); group roots into monic first/second-order factors; map each
-// section on its own; round to float; put the overall gain in `gain`.
+// section on its own straight into delta form (biquad.hpp) in double; round to float; put the
+// overall gain in `gain`.
 // Conventions:
 //  * The cascade gain is applied at the OUTPUT: y = gain * section[n-1](...section[0](x)).
 //  * Each section is scaled to unit gain at DC (else at high frequency, else at its resonance) so
@@ -68,13 +70,6 @@ struct Factor {
   int order = 0;
 };
 
-// coef[0] + coef[1] z^-1 + coef[2] z^-2 and its exact values at z = +1 and z = -1.
-struct Discrete {
-  double coef[3] = {};
-  double at_plus_one = 0.0;
-  double at_minus_one = 0.0;
-};
-
 // Horner evaluation of c[0] s^(len-1) + ... + c[len-1], and of its derivative.
 Complex evaluate(const double* c, int len, Complex s, Complex* derivative = nullptr) {
   Complex value = 0.0, slope = 0.0;
@@ -137,9 +132,9 @@ bool find_roots(const double* c, int degree, Roots& roots) {
 
 // Complex pairs first, then real roots two by two, then a leftover first-order factor (last).
 // Real roots are sorted by magnitude; the leftover takes the slowest, and pairs are formed
-// outside-in (slowest with fastest). A section's DC denominator 1 + a1 + a2 scales with the
-// product of its pole magnitudes while float holds it only to 2^-25 absolute, so this keeps the
-// worst-conditioned section as good as the roots allow.
+// outside-in (slowest with fastest). (This pairing was chosen for the z form, whose DC
+// denominator 1 + a1 + a2 float held only to 2^-25 absolute; the delta form holds A2 to full
+// relative precision whatever the pairing, and the order is kept so the sections do not move.)
 int make_factors(const Roots& roots, Factor* factors) {
   int count = 0;
   for (int i = 0; i < roots.pair_count; ++i) {
@@ -170,47 +165,73 @@ double section_scale(const Factor& num, const Factor& den) {
   return num.order == den.order ? 1.0 : den.c[1];
 }
 
-// Tustin map of one polynomial p of a section of order m: p(c (z-1)/(z+1)) (z+1)^m / z^m, divided
-// by `divisor`. Values at z = +-1 follow exactly from (z-1) and (z+1) vanishing there.
-Discrete bilinear(const Factor& p, int order, double c, double divisor) {
+// Tustin map of one polynomial p of a section of order m into delta form:
+//   p(c d / (2 + d)) (2 + d)^m / d^m = coef[0] + coef[1] d^-1 + coef[2] d^-2,
+// divided by `divisor`. With p = c[0] s^2 + c[1] s + c[2], C2 = c[0] c^2, C1 = c[1] c, C0 = c[2]:
+//   m = 2: {C2 + C1 + C0, 2 C1 + 4 C0, 4 C0};   m = 1 (c[0] = 0): {C1 + C0, 2 C0, 0}.
+// These are the z-form sums (b0, 2 b0 + b1, b0 + b1 + b2) written out, so for a stable factor
+// (all c[k] of one sign) no cancellation occurs: the small coefficients keep full relative
+// precision in double, instead of being differences of numbers near 2 and 1.
+struct DeltaPoly {
+  double coef[3] = {};
+};
+
+DeltaPoly tustin_delta(const Factor& p, int order, double c, double divisor) {
   const double c2 = p.c[0] * c * c, c1 = p.c[1] * c, c0 = p.c[2];  // s^2, s, 1 terms
-  Discrete r = order == 2 ? Discrete{{c2 + c1 + c0, 2.0 * (c0 - c2), c2 - c1 + c0}, 4 * c0, 4 * c2}
-                          : Discrete{{c1 + c0, c0 - c1, 0.0}, 2.0 * c0, 2.0 * c1};
+  DeltaPoly r = order == 2 ? DeltaPoly{{c2 + c1 + c0, 2.0 * c1 + 4.0 * c0, 4.0 * c0}}
+                           : DeltaPoly{{c1 + c0, 2.0 * c0, 0.0}};
   for (double& value : r.coef) value /= divisor;
-  r.at_plus_one /= divisor, r.at_minus_one /= divisor;
   return r;
 }
 
-// Rounds to float, choosing the last coefficient so that the smaller (worse conditioned) of the
-// values at z = +1 and z = -1 stays as exact as float allows: poles or zeros close to z = 1 (slow
-// ones at a high rate) would otherwise lose most of their DC accuracy.
-void round_to_float(const Discrete& r, int order, float* out) {
-  const bool keep_plus = std::abs(r.at_plus_one) <= std::abs(r.at_minus_one);
-  const double first = d(out[0] = static_cast<float>(r.coef[0]));
-  if (order == 1) {  // b0 + b1 z^-1 (or 1 + a1 z^-1)
-    out[1] = static_cast<float>(keep_plus ? r.at_plus_one - first : first - r.at_minus_one);
-    out[2] = 0.0f;
-  } else {
-    const double second = d(out[1] = static_cast<float>(r.coef[1]));
-    out[2] = static_cast<float>(keep_plus ? r.at_plus_one - first - second
-                                          : r.at_minus_one - first + second);
-  }
+bool is_first_order(const Biquad& q) { return q.A2 == 0.0f && q.B2 == 0.0f; }
+
+// Gain of a float section at DC (z = 1, d = 0) or at z = -1 (d = -2), computed in double:
+//   DC: B2 / A2 (second order), B1 / A1 (first order);
+//   z = -1: (4 b0 - 2 B1 + B2) / (4 - 2 A1 + A2), resp. (2 b0 - B1) / (2 - A1).
+double section_gain_at_dc(const Biquad& q) {
+  return is_first_order(q) ? d(q.B1) / d(q.A1) : d(q.B2) / d(q.A2);
 }
 
-// Gain of a float section at z = +1 (sign = 1) or z = -1 (sign = -1), computed in double.
-double section_gain_at(const Biquad& q, double sign) {
-  return (d(q.b0) + sign * d(q.b1) + d(q.b2)) / (1.0 + sign * d(q.a1) + d(q.a2));
+double section_gain_at_nyquist(const Biquad& q) {
+  return is_first_order(q) ? (2.0 * d(q.b0) - d(q.B1)) / (2.0 - d(q.A1))
+                           : (4.0 * d(q.b0) - 2.0 * d(q.B1) + d(q.B2)) /
+                                 (4.0 - 2.0 * d(q.A1) + d(q.A2));
 }
 
 }  // namespace
 
+Biquad biquad_from_z(double b0, double b1, double b2, double a1, double a2) {
+  const auto f = [](double v) { return static_cast<float>(v); };
+  if (b2 == 0.0 && a2 == 0.0) return {f(b0), f(b0 + b1), 0.0f, f(1.0 + a1), 0.0f};
+  return {f(b0), f(2.0 * b0 + b1), f(b0 + b1 + b2), f(2.0 + a1), f(1.0 + a1 + a2)};
+}
+
+// Stability in delta form. Second order: the poles of z^2 + a1 z + a2 are strictly inside the
+// unit circle iff (Jury's triangle) 1 + a1 + a2 > 0, 1 - a1 + a2 > 0 and a2 < 1 (a2 > -1 then
+// follows from the sum of the first two). With a1 = A1 - 2, a2 = A2 - A1 + 1:
+//   1 + a1 + a2 = A2            > 0,
+//   1 - a1 + a2 = 4 - 2 A1 + A2 > 0,   i.e.  2 A1 - 4 < A2,
+//   1 - a2      = A1 - A2       > 0,   i.e.  A1 > A2,
+// so the stable region is 0 < A2 < A1 < 2 + A2 / 2 (which implies A1 > 0). First order
+// (A2 = B2 = 0; the accumulator s2 is then never driven and stays 0): the pole z = 1 - A1 is
+// inside iff 0 < A1 < 2. A2 = 0 with B2 != 0 is a true pole at z = 1 (an integrator): unstable.
+// Evaluated in double on the float values: 2 A1 - 4 is exact for 2^-26 <= A1 < 2^50 (a stable
+// section has A1 < 4), and below 2^-26 it is ~ -4 < A2, decided correctly anyway. NaN fails
+// every comparison.
+bool biquad_is_stable(const Biquad& q) {
+  const double A1 = d(q.A1), A2 = d(q.A2);
+  if (is_first_order(q)) return A1 > 0.0 && A1 < 2.0;
+  return A2 > 0.0 && A1 > A2 && 2.0 * A1 - 4.0 < A2;
+}
+
 float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x) {
   float signal = x;
-  for (int i = 0; i < clamped_count(filter.count); ++i) {  // transposed direct form II
+  for (int i = 0; i < clamped_count(filter.count); ++i) {  // delta form, transposed
     const Biquad& q = filter.section[i];
     const float y = q.b0 * signal + state.s1[i];
-    state.s1[i] = q.b1 * signal - q.a1 * y + state.s2[i];
-    state.s2[i] = q.b2 * signal - q.a2 * y;
+    state.s1[i] += q.B1 * signal - q.A1 * y + state.s2[i];  // uses s2 before its update
+    state.s2[i] += q.B2 * signal - q.A2 * y;
     signal = y;
   }
   return filter.gain * signal;  // gain at the output
@@ -220,21 +241,32 @@ void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, floa
   double input = d(x);  // the sections see x itself: the gain is applied at the output
   for (int i = 0; i < clamped_count(filter.count); ++i) {  // fixed point for a constant input
     const Biquad& q = filter.section[i];
-    const double output = section_gain_at(q, 1.0) * input;
-    const double s2 = d(q.b2) * input - d(q.a2) * output;
-    state.s2[i] = static_cast<float>(s2);
-    state.s1[i] = static_cast<float>(d(q.b1) * input - d(q.a1) * output + s2);
+    // Constant y: the s2 update gives B2 x = A2 y (first order: s2 = 0), the s1 update
+    // s2 = A1 y - B1 x, and the output s1 = y - b0 x.
+    const double output = section_gain_at_dc(q) * input;
+    state.s1[i] = static_cast<float>(output - d(q.b0) * input);
+    state.s2[i] = is_first_order(q) ? 0.0f
+                                    : static_cast<float>(d(q.A1) * output - d(q.B1) * input);
     input = output;
   }
 }
 
+// Evaluated in delta form with d = z - 1 = exp(j w T) - 1 = 2 j sin(w T / 2) exp(j w T / 2),
+// which keeps full relative precision as w T -> 0. (Converting back to the z form, even in
+// double, would recover 1 + a1 + a2 = A2 only to ~ 2^-53 / A2 relative: 1e-6 for the slowest
+// sections at 10 kHz.) The transfer function evaluated is the same.
 std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double w_rad_s,
                                              double rate_Hz) {
-  const Complex z1 = std::exp(Complex(0.0, -w_rad_s / rate_Hz));  // z^-1
+  const double half = 0.5 * w_rad_s / rate_Hz;
+  const Complex delta = 2.0 * std::sin(half) * Complex(-std::sin(half), std::cos(half));
   Complex response = d(filter.gain);
   for (int i = 0; i < clamped_count(filter.count); ++i) {
     const Biquad& q = filter.section[i];
-    response *= (d(q.b0) + z1 * (d(q.b1) + z1 * d(q.b2))) / (1.0 + z1 * (d(q.a1) + z1 * d(q.a2)));
+    // (b0 d^2 + B1 d + B2) / (d^2 + A1 d + A2), first order (b0 d + B1) / (d + A1).
+    response *= is_first_order(q)
+                    ? (d(q.b0) * delta + d(q.B1)) / (delta + d(q.A1))
+                    : ((d(q.b0) * delta + d(q.B1)) * delta + d(q.B2)) /
+                          ((delta + d(q.A1)) * delta + d(q.A2));
   }
   return response;
 }
@@ -337,7 +369,8 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     section_num[target] = num_factors[k];
   }
 
-  // Tustin map of every section (a0 = 1), then rounding to float.
+  // Tustin map of every section straight into delta form (leading den coefficient 1), then
+  // rounding to float: each small coefficient keeps its relative precision.
   const double c = prewarp_rad_s > 0.0 ? prewarp_rad_s / std::tan(prewarp_rad_s / (2.0 * rate_Hz))
                                        : 2.0 * rate_Hz;
   const double leading_ratio = num[0] / den[0];
@@ -347,25 +380,27 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   for (int i = 0; i < count; ++i) {
     const int order = den_factors[i].order;
     const double scale = section_scale(section_num[i], den_factors[i]);
-    const double a0 = bilinear(den_factors[i], order, c, 1.0).coef[0];
-    float a[3], b[3];
-    round_to_float(bilinear(den_factors[i], order, c, a0), order, a);
-    round_to_float(bilinear(section_num[i], order, c, a0 / scale), order, b);
-    result.section[i] = {b[0], b[1], b[2], a[1], a[2]};
+    const double a0 = tustin_delta(den_factors[i], order, c, 1.0).coef[0];
+    const DeltaPoly a = tustin_delta(den_factors[i], order, c, a0);
+    const DeltaPoly b = tustin_delta(section_num[i], order, c, a0 / scale);
+    const auto f = [](double v) { return static_cast<float>(v); };
+    result.section[i] = {f(b.coef[0]), f(b.coef[1]), f(b.coef[2]), f(a.coef[1]), f(a.coef[2])};
     gain /= scale;
   }
 
   // Re-normalise on the float coefficients at z = 1 (DC) or, failing that, z = -1 (s -> inf).
   const bool dc_defined = num[num_len - 1] != 0.0;
   if (dc_defined || num_len - 1 == den_degree) {
-    const double z = dc_defined ? 1.0 : -1.0;
     gain = dc_defined ? num[num_len - 1] / den[den_degree] : leading_ratio;
-    for (int i = 0; i < count; ++i) gain /= section_gain_at(result.section[i], z);
+    for (int i = 0; i < count; ++i) {
+      gain /= dc_defined ? section_gain_at_dc(result.section[i])
+                         : section_gain_at_nyquist(result.section[i]);
+    }
   }
   result.gain = static_cast<float>(gain);
   bool finite = std::isfinite(result.gain);  // false e.g. for a gain beyond the float range
   for (const Biquad& q : result.section) {
-    for (float v : {q.b0, q.b1, q.b2, q.a1, q.a2}) finite = finite && std::isfinite(v);
+    for (float v : {q.b0, q.B1, q.B2, q.A1, q.A2}) finite = finite && std::isfinite(v);
   }
   if (!finite) return E::kNotFinite;
   out = result;

@@ -1,6 +1,13 @@
-// Discrete filters for the servo core: a cascade of biquads in transposed direct form II, and
-// its design from a continuous transfer function num(s)/den(s) by the Tustin (bilinear)
-// transform with optional pre-warping. Used for the JTF filter Q(s) of eq. 26.
+// Discrete filters for the servo core: a cascade of second-order sections in delta-operator
+// form (transposed, accumulator states), and its design from a continuous transfer function
+// num(s)/den(s) by the Tustin (bilinear) transform with optional pre-warping. Used for the JTF
+// filter Q(s) of eq. 26.
+//
+// Why the delta operator (Middleton & Goodwin): at the servo rate slow poles sit next to z = 1,
+// where float z-domain coefficients a1 ~ -2, a2 ~ 1 cannot hold 1 + a1 + a2 (the section's DC
+// denominator, ~ (w T)^2) to better than 2^-25 absolute, and where the states' rounding is
+// amplified by ~ 1/(1 - |p|). In delta form the small quantities are the coefficients
+// themselves, each rounded to float with full relative precision.
 //
 // Runtime (biquad_cascade_step) is float, bounded, allocation-free. The design step runs once
 // when a configuration is loaded (never in the tick); it factors the polynomials in double.
@@ -14,11 +21,29 @@ namespace jtf {
 inline constexpr int kMaxFilterOrder = 8;                  // order of num(s) and den(s)
 inline constexpr int kMaxBiquads = kMaxFilterOrder / 2;    // sections in a cascade
 
-// One section: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
-// A first-order section has b2 = a2 = 0.
+// One section in delta form. With d = z - 1 (d^-1 = 1 / (z - 1) is an accumulator):
+//   H = (b0 + B1 d^-1 + B2 d^-2) / (1 + A1 d^-1 + A2 d^-2).
+// Against the z form (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2):
+//   second order: A1 = 2 + a1, A2 = 1 + a1 + a2, B1 = 2 b0 + b1, B2 = b0 + b1 + b2
+//                 (back: a1 = A1 - 2, a2 = A2 - A1 + 1, b1 = B1 - 2 b0, b2 = B2 - B1 + b0);
+//   first order (A2 = B2 = 0): A1 = 1 + a1, B1 = b0 + b1 (back: a1 = A1 - 1, b1 = B1 - b0).
+// The runtime (transposed structure, states s1, s2):
+//   y = b0 x + s1;  s1 += B1 x - A1 y + s2;  s2 += B2 x - A2 y.
+// Steady state for a constant x: y = (B2 / A2) x (second order), (B1 / A1) x (first order).
+// A section is first order exactly when A2 == 0 and B2 == 0 (s2 then stays 0).
+// Default: the identity, the z form's b0 = 1 (first order, pole and zero at z = 1 - A1 = 0).
 struct Biquad {
-  float b0 = 1.0f, b1 = 0.0f, b2 = 0.0f, a1 = 0.0f, a2 = 0.0f;
+  float b0 = 1.0f, B1 = 1.0f, B2 = 0.0f, A1 = 1.0f, A2 = 0.0f;
 };
+
+// The delta-form section of a z-form one, converted in double then rounded to float. A section
+// with b2 == 0 and a2 == 0 becomes a first-order section. (Coefficients that are already float
+// z-form values carry their own 2^-25 error on 1 + a1 + a2: design in delta form when possible.)
+Biquad biquad_from_z(double b0, double b1, double b2, double a1, double a2);
+
+// True when every pole of the section is strictly inside the unit circle, decided on the delta
+// coefficients themselves (in double, never through z-form a1, a2). See biquad.cpp.
+bool biquad_is_stable(const Biquad& section);
 
 // y = gain * section[count-1](... section[0](x)). count == 0 is a pure gain:
 // gain 0 is "Q = 0" (no JTF), gain 1 is "Q = 1".
@@ -28,7 +53,7 @@ struct BiquadCascade {
   float gain = 0.0f;
 };
 
-// The two delay registers of each section (transposed direct form II).
+// The two accumulator states of each section (delta form, see Biquad).
 struct BiquadState {
   float s1[kMaxBiquads] = {};
   float s2[kMaxBiquads] = {};
@@ -41,7 +66,8 @@ float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float
 // filter is switched in on a signal that is already at x).
 void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, float x);
 
-// Frequency response of the cascade at z = exp(j w / rate_Hz).
+// Frequency response of the cascade at z = exp(j w / rate_Hz), evaluated in double on the float
+// coefficients (what the runtime realises).
 std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double w_rad_s,
                                              double rate_Hz);
 
@@ -79,8 +105,9 @@ const char* to_string(FilterDesignError error);
 // bilinear map s = 2 rate (z-1)/(z+1); otherwise s = w_p / tan(w_p / (2 rate)) (z-1)/(z+1), so
 // the discrete response equals the continuous one exactly at w_p. Poles and zeros are
 // factored in the s-plane (companion-matrix eigenvalues), paired into second-order sections
-// (complex pairs together, real roots two by two), and each section is mapped on its own.
-// The discrete DC gain equals the continuous one (the float coefficients are re-normalised).
+// (complex pairs together, real roots two by two), and each section is mapped on its own,
+// directly to delta form in double, then rounded to float. The discrete DC gain equals the
+// continuous one (the overall gain is re-normalised on the float coefficients).
 // On error `out` is left unchanged.
 FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double prewarp_rad_s,
                                 BiquadCascade& out);

@@ -88,10 +88,10 @@ CommandResult servo_set_q_biquads(Servo& s, const BiquadCascade& q) {
   if (!finite(q.gain)) return CommandResult::kNotFinite;
   for (int i = 0; i < q.count; ++i) {
     const Biquad& b = q.section[i];
-    for (float v : {b.b0, b.b1, b.b2, b.a1, b.a2})
+    for (float v : {b.b0, b.B1, b.B2, b.A1, b.A2})
       if (!finite(v)) return CommandResult::kNotFinite;
-    // Poles of z^2 + a1 z + a2 inside the unit circle (the stability triangle).
-    if (!(std::fabs(b.a2) < 1.0f && std::fabs(b.a1) < 1.0f + b.a2)) return CommandResult::kOutOfRange;
+    // Poles strictly inside the unit circle, decided in delta form (biquad_is_stable).
+    if (!biquad_is_stable(b)) return CommandResult::kOutOfRange;
   }
   s.q_filter = q;
   s.q_state = BiquadState{};

@@ -5,11 +5,23 @@
 //    w_a = c tan(w T / 2) (c = 2/T), i.e. w_a = w (1 + (w T)^2 / 12 + ...). The relative error
 //    against H(jw) is therefore about |d ln H / d ln w| * (w T)^2 / 12 (bound used: 1.5 times
 //    that, the factor covering the next term of the series).
-//  * Float coefficients: every coefficient is rounded to float (unit round-off u = 2^-24), which
-//    moves the response by a few u times the section's sensitivity; for well-placed poles this is
-//    <= 3e-5 (stated per test). Poles close to z = 1 (slow poles at a high rate, e.g. 25 rad/s at
-//    10 kHz) are dominated by the float grid of 1 + a1 + a2: see float_bound() and the actuator
-//    test.
+//  * Float coefficients. The sections are in delta form (firmware/biquad.hpp),
+//      H_i = N_i / D_i = (b0 d^2 + B1 d + B2) / (d^2 + A1 d + A2),  d = z - 1
+//    (first order: (b0 d + B1) / (d + A1)), each coefficient computed in double and rounded to
+//    float with relative error <= u = 2^-24. To first order a relative change e_k of one
+//    coefficient moves ln H_i by e_k * term_k / N_i (numerator) or -e_k * term_k / D_i, so
+//      |d ln H_i(d)| <= u * cond_i(d),
+//      cond_i(d) = (|b0 d^2| + |B1 d| + |B2|) / |N_i(d)| + (|A1 d| + |A2|) / |D_i(d)|.
+//    The overall gain is re-normalised on the float coefficients at DC (d = 0; or at z = -1,
+//    d = -2, for a zero at DC) and rounded once more, so against the exact Tustin image
+//      relative error <= u * (1 + sum_i [cond_i(d) + cond_i(d_ref)]);
+//    float_bound() evaluates this (x 1.01 for the second-order terms) plus 1e-9 for the double
+//    design itself (roots, evaluation; measured below 1e-12). Unlike the old z form (float a1, a2
+//    could hold the DC denominator 1 + a1 + a2 ~ (w T)^2 only to 2^-25 absolute), cond_i stays
+//    O(1 / zeta) for poles near z = 1, so slow poles at 10 kHz are now as exact as fast ones.
+//  * The runtime recursion (float states, accumulators s += increment) adds a dead band for a
+//    constant input: an accumulator s stops moving once its increment is below half its ulp;
+//    see dead_band_bound().
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -69,19 +81,75 @@ double warping_bound(const ContinuousTf& tf, double w, double rate_Hz) {
   return 1.5 * log_slope(tf, w) * wT * wT / 12.0;
 }
 
-// Float-coefficient bound against the exact Tustin image. A section's DC denominator
-// q_i = 1 + a1 + a2 lies on a float grid of 2^-24 (a1 in [-2, -1), a2 in [0.5, 1)), so it is held
-// to 2^-25 at best; once the overall gain is re-normalised the response-shape error this causes
-// is (dq/q_i)(1 - q_i/D_i(z)), at most 2 * 2^-25 / q_i where |D_i| >= q_i. The other roundings add
-// a few u = 2^-24 times modest sensitivities: 2e-5 covers them for the filters below.
-double float_bound(const BiquadCascade& q) {
-  double bound = 2e-5;
-  for (int i = 0; i < q.count; ++i) {
-    const double q_dc = 1.0 + static_cast<double>(q.section[i].a1) +
-                        static_cast<double>(q.section[i].a2);
-    bound += std::ldexp(1.0, -24) / q_dc;
+constexpr double kU = 0x1p-24;  // float unit round-off
+
+double dbl(float v) { return static_cast<double>(v); }
+
+// d = z - 1 at z = exp(j w T) = 2 j sin(w T / 2) exp(j w T / 2): exact relative precision.
+Complex delta_at(double w, double rate_Hz) {
+  const double half = 0.5 * w / rate_Hz;
+  return 2.0 * std::sin(half) * Complex(-std::sin(half), std::cos(half));
+}
+
+bool first_order(const Biquad& b) { return b.A2 == 0.0f && b.B2 == 0.0f; }
+
+// cond_i(d) of the file header.
+double condition(const Biquad& b, Complex d) {
+  const double m = std::abs(d);
+  if (first_order(b)) {
+    const Complex n = dbl(b.b0) * d + dbl(b.B1);
+    return (std::abs(dbl(b.b0)) * m + std::abs(dbl(b.B1))) / std::abs(n) +
+           std::abs(dbl(b.A1)) * m / std::abs(d + dbl(b.A1));
   }
-  return bound;
+  const Complex n = (dbl(b.b0) * d + dbl(b.B1)) * d + dbl(b.B2);
+  const Complex den = (d + dbl(b.A1)) * d + dbl(b.A2);
+  const double n_terms =
+      std::abs(dbl(b.b0)) * m * m + std::abs(dbl(b.B1)) * m + std::abs(dbl(b.B2));
+  return n_terms / std::abs(n) + (std::abs(dbl(b.A1)) * m + std::abs(dbl(b.A2))) / std::abs(den);
+}
+
+// Where tustin_design re-normalised the gain: DC when num(0) != 0, else z = -1 when the degrees
+// are equal, else nowhere.
+enum class Normalised { kAtDc, kAtNyquist, kNowhere };
+
+// Float-coefficient bound against the exact Tustin image (file header).
+double float_bound(const BiquadCascade& q, double w, double rate_Hz,
+                   Normalised at = Normalised::kAtDc) {
+  double sum = 1.0;  // the gain's own rounding
+  for (int i = 0; i < q.count; ++i) {
+    sum += condition(q.section[i], delta_at(w, rate_Hz));
+    if (at == Normalised::kAtDc) sum += condition(q.section[i], 0.0);
+    if (at == Normalised::kAtNyquist) sum += condition(q.section[i], -2.0);
+  }
+  return 1.01 * kU * sum + 1e-9;
+}
+
+// Distance from |v| to the next float up: at least the ulp that rounds an update of v.
+double ulp(float v) {
+  const float a = std::fabs(v);
+  return dbl(std::nextafter(a, std::numeric_limits<float>::infinity()) - a);
+}
+
+// Bound on the relative output error of a cascade whose state is FROZEN under a constant input
+// x (the state no longer changes from one sample to the next; the test checks that). In a
+// frozen second-order section s2 is unchanged, so its increment B2 x_i - A2 y_i, computed in
+// float (each product within u), rounded back to s2: |B2 x_i - A2 y_i| <= ulp(s2) / 2 +
+// u (|B2 x_i| + |A2 y_i|), i.e. y_i is within ulp(s2) / (2 A2) + 2 u |y_i| of its fixed point
+// (B2 / A2) x_i. A first-order section likewise within ulp(s1) / (2 A1) + 2 u |y_i| of
+// (B1 / A1) x_i. The relative errors add along the cascade (each y_i is the next input), plus
+// the gain's rounding and the output product: 2 u. (1.01 covers second-order terms.)
+double dead_band_bound(const BiquadCascade& q, const BiquadState& state, float x) {
+  double bound = 2.0 * kU;
+  float input = x;
+  for (int i = 0; i < q.count; ++i) {
+    const Biquad& b = q.section[i];
+    const float y = b.b0 * input + state.s1[i];  // the section's (frozen) output
+    const double band = first_order(b) ? ulp(state.s1[i]) / (2.0 * dbl(b.A1))
+                                       : ulp(state.s2[i]) / (2.0 * dbl(b.A2));
+    bound += band / std::abs(dbl(y)) + 2.0 * kU;
+    input = y;
+  }
+  return 1.01 * bound;
 }
 
 bool same(const BiquadCascade& a, const BiquadCascade& b) {
@@ -114,14 +182,21 @@ TEST(TustinDesign, FirstOrderLowPassMatchesExactBilinearFormula) {
   const ContinuousTf tf = make_tf({1.0}, {1.0 / w0, 1.0});
   const BiquadCascade q = design_ok(tf, rate);
   ASSERT_EQ(q.count, 1);
-  EXPECT_EQ(q.section[0].b2, 0.0f);  // first-order section
-  EXPECT_EQ(q.section[0].a2, 0.0f);
-  // Exact bilinear formula: H(z) = 1 / ((2/T)(z - 1)/(z + 1)/w0 + 1). Pole at z = 0.9048: the
-  // float coefficients give a relative error of a few u / (1 - 0.9048) < 1e-5.
+  EXPECT_EQ(q.section[0].B2, 0.0f);  // first-order section
+  EXPECT_EQ(q.section[0].A2, 0.0f);
+  // Delta form of 1 / (s / w0 + 1) with s = c d / (2 + d): (2 + d) / (d (c / w0 + 1) + 2), so
+  // b0 = B1 / 2 = 1 / (c / w0 + 1) and A1 = 2 / (c / w0 + 1): each to float's u.
+  const double a0 = 2.0 * rate / w0 + 1.0;
+  EXPECT_NEAR(dbl(q.section[0].A1), 2.0 / a0, kU * 2.0 / a0);
+  // Exact bilinear formula: H(z) = 1 / ((2/T)(z - 1)/(z + 1)/w0 + 1). Pole at z = 0.9048; the
+  // float coefficients give cond ~ 2 + 2 at low frequency, so float_bound is ~ 5 u = 3e-7 there,
+  // growing towards the numerator's zero at z = -1 (1.8e-6 at 3000 rad/s). (The z form: 1e-5.)
   for (double w : {0.0, 1.0, 10.0, 50.0, 100.0, 300.0, 1000.0, 3000.0}) {
     const Complex z = std::exp(Complex(0.0, w * T));
     const Complex exact = 1.0 / ((2.0 / T) * (z - 1.0) / (z + 1.0) / w0 + 1.0);
-    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), exact), 1e-5) << "w = " << w;
+    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), exact),
+              float_bound(q, w, rate))
+        << "w = " << w;
   }
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, 0.0, rate)), 1.0, 1e-6);  // DC gain 1
   // Without pre-warping the -3 dB point is warped: |H(w0)| = |H_c(j (2/T) tan(w0 T/2))|.
@@ -135,43 +210,60 @@ TEST(TustinDesign, FirstOrderLowPassPrewarpedIsExactAtPrewarpFrequency) {
   const ContinuousTf tf = make_tf({1.0}, {1.0 / w0, 1.0});
   const BiquadCascade q = design_ok(tf, rate, w0);
   const Complex at_w0 = biquad_cascade_response(q, w0, rate);
-  EXPECT_NEAR(std::abs(at_w0), 1.0 / std::sqrt(2.0), 1e-5);
-  EXPECT_NEAR(std::arg(at_w0), -kPi / 4.0, 1e-5);
+  // |d ln H| <= float_bound (~ 4e-7) moves |H| and arg H by at most that (relative, radians).
+  EXPECT_NEAR(std::abs(at_w0), 1.0 / std::sqrt(2.0), float_bound(q, w0, rate) / std::sqrt(2.0));
+  EXPECT_NEAR(std::arg(at_w0), -kPi / 4.0, float_bound(q, w0, rate));
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, 0.0, rate)), 1.0, 1e-6);
   for (double w : {1.0, 30.0, 300.0, 2000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate, w0)),
-              1e-5);
+              float_bound(q, w, rate));
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Actuator model with a right-half-plane zero.
 
-TEST(TustinDesign, ActuatorModelAt10kHzMatchesContinuous) {
+TEST(TustinDesign, ActuatorModelAt10kHzMatchesContinuousWithin1e4) {
   const double rate = 10000.0;
   const ContinuousTf tf = make_tf({-5.014, 578.0}, {1.0, 35.59, 604.0});
   const BiquadCascade q = design_ok(tf, rate);
   ASSERT_EQ(q.count, 1);
   EXPECT_NEAR(biquad_cascade_response(q, 0.0, rate).real(), 578.0 / 604.0, 1e-6 * 578.0 / 604.0);
 
-  // Float-coefficient error. The poles (|p| = 24.6 rad/s) sit at z ~ 1 - 2.5e-3, so
-  // q_dc = 1 + a1 + a2 = 4 * 604 / (c^2 + 35.59 c + 604) = 6.0e-6 while a1 ~ -2 and a2 ~ 1:
-  // float a1, a2 put q_dc on a grid of 2^-24, so q_dc can only be held to |dq| <= 2^-25, i.e.
-  // 5e-3 relative in the worst case. With the DC gain re-normalised, the response-shape error
-  // is (dq / q_dc) (1 - q_dc / D(z)) to first order, and |D(z)| >= q_dc here (zeta = 0.72 >
-  // 1/sqrt 2, so |den(jw)| grows with w), hence <= 2 |dq| / q_dc. We measure dq from the float
-  // coefficients and add 1e-4 for the remaining terms: the a1 term u |a1| |1 - 1/z| / |D(z)| is
-  // <= 4e-5 here (largest at the resonance, |1 - 1/z| = 2.5e-3, |D| ~ 1.4 q_dc), the numerator's
-  // is smaller (its coefficients are not near 1). So a flat 1e-3 cannot be guaranteed at 10 kHz
-  // with float coefficients (measured: 1.9e-3 near 30 rad/s); see the 2 kHz test for 1e-3.
+  // The poles (|p| = 24.6 rad/s) sit at z ~ 1 - 2.5e-3, where the z form's float 1 + a1 + a2
+  // (6.0e-6) was only held to 2^-25 absolute: 5e-3 relative, a 1.9e-3 response error near
+  // 30 rad/s. In delta form A2 = 4 * 604 / (c^2 + 35.59 c + 604) IS that number, computed in
+  // double and rounded once: relative error <= u.
   const double c = 2.0 * rate;
-  const double q_exact = 4.0 * 604.0 / (c * c + 35.59 * c + 604.0);
-  const double q_float = 1.0 + static_cast<double>(q.section[0].a1) +
-                         static_cast<double>(q.section[0].a2);
-  const double dq_relative = std::abs(q_float - q_exact) / q_exact;
-  EXPECT_LT(dq_relative, std::ldexp(1.0, -25) / q_exact * 1.01);  // the best the float grid allows
+  const double a2_exact = 4.0 * 604.0 / (c * c + 35.59 * c + 604.0);
+  EXPECT_NEAR(dbl(q.section[0].A2), a2_exact, kU * a2_exact);
+  // cond <= ~ 1 + 1 / (2 zeta) per polynomial at the resonance (zeta = 0.72) and 2 at DC, so the
+  // float part is < 1e-6; the warping bound at 100 rad/s is 1.5 * 1.6 * (0.01)^2 / 12 = 2e-5.
+  // Their sum stays below 1e-4 over 1..100 rad/s (asserted), which is the requirement; measured
+  // 1.5e-5 at 100 rad/s (z form: 1.9e-3).
   for (double w = 1.0; w <= 100.0; w += 1.0) {
-    const double tolerance = warping_bound(tf, w, rate) + 2.0 * dq_relative + 1e-4;
+    const double tolerance = warping_bound(tf, w, rate) + float_bound(q, w, rate);
+    ASSERT_LT(tolerance, 1e-4) << "w = " << w;
+    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
+                             continuous_response(tf, Complex(0.0, w))),
+              tolerance)
+        << "w = " << w;
+    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
+              float_bound(q, w, rate))
+        << "w = " << w;
+  }
+}
+
+TEST(TustinDesign, ActuatorModelAt2kHzMatchesContinuousWithin1e3) {
+  // In delta form the float part no longer grows with the rate (it stays ~ 1e-7); at 2 kHz the
+  // warping bound dominates, 1.5 |d ln H/d ln w| (0.05)^2 / 12 ~ 5e-4 at 100 rad/s: the total
+  // stays below 1e-3 over 0..100 rad/s.
+  const double rate = 2000.0;
+  const ContinuousTf tf = make_tf({-5.014, 578.0}, {1.0, 35.59, 604.0});
+  const BiquadCascade q = design_ok(tf, rate);
+  for (double w = 1.0; w <= 100.0; w += 1.0) {
+    const double tolerance = warping_bound(tf, w, rate) + float_bound(q, w, rate);
+    ASSERT_LT(tolerance, 1e-3) << "w = " << w;
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
                              continuous_response(tf, Complex(0.0, w))),
               tolerance)
@@ -179,22 +271,65 @@ TEST(TustinDesign, ActuatorModelAt10kHzMatchesContinuous) {
   }
 }
 
-TEST(TustinDesign, ActuatorModelAt2kHzMatchesContinuousWithin1e3) {
-  // The float bound grows as rate^2 (q_dc = 4 * 604 / c^2) and the warping bound falls as
-  // 1/rate^2; near 2 kHz their sum is smallest. There q_dc = 1.5e-4 (float bound 4.2e-4) and the
-  // warping bound at 100 rad/s is 1.5 |d ln H/d ln w| (0.05)^2 / 12 ~ 5e-4: the worst-case total
-  // stays below 1e-3 over 0..100 rad/s, which is what the 1e-3 requirement needs.
-  const double rate = 2000.0;
-  const ContinuousTf tf = make_tf({-5.014, 578.0}, {1.0, 35.59, 604.0});
+// ---------------------------------------------------------------------------------------------
+// The 6th-order H-infinity Q of the reference joint (designed against the identified actuator),
+// with a real pole at 0.08 rad/s: at 10 kHz that pole sits at z = 1 - 8e-6. The z-form float
+// cascade realised it with a 26 % magnitude error from 0.5 to 10 rad/s and a step that settled
+// 29 % off its DC gain (which cost the simulated joint 12 dB of disturbance attenuation).
+
+ContinuousTf reference_q() {
+  return make_tf({0.0737584444437, 743.088098607, 51144.0925329, 1568272.66443, 23601966.4096,
+                  146695737.141, 8873244.46541},
+                 {1.0, 206.205098845, 15992.6599013, 684918.010037, 16384899.289, 151156184.749,
+                  12199358.8847});
+}
+
+TEST(TustinDesign, SixthOrderQAt10kHzMatchesContinuousWithin1e4) {
+  const double rate = 10000.0;
+  const ContinuousTf tf = reference_q();
   const BiquadCascade q = design_ok(tf, rate);
-  for (double w = 1.0; w <= 100.0; w += 1.0) {
-    const double tolerance = warping_bound(tf, w, rate) + float_bound(q);
-    ASSERT_LT(tolerance, 1e-3) << "w = " << w;
-    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
-                             continuous_response(tf, Complex(0.0, w))),
-              tolerance)
+  ASSERT_EQ(q.count, 3);
+  for (int i = 0; i < q.count; ++i) EXPECT_TRUE(biquad_is_stable(q.section[i])) << i;
+  const double dc = tf.num[6] / tf.den[6];
+  EXPECT_NEAR(biquad_cascade_response(q, 0.0, rate).real(), dc, 1e-6 * dc);
+  // Log grid 0.05..100 rad/s, 40 points a decade. The slow pole pairs with a fast one
+  // (A2 = 8e-8, A1 = 1e-2): cond stays ~ 2 per polynomial, so the float part is ~ 1e-6
+  // (measured max 1e-7 below 10 rad/s); warping reaches 1e-5 at 100 rad/s. The derived
+  // tolerance stays below 1e-4 everywhere (asserted), ten times under the 1e-3 requirement.
+  for (int k = 0; k <= 130; ++k) {
+    const double w = 0.05 * std::pow(10.0, k / 40.0);
+    const double tolerance = warping_bound(tf, w, rate) + float_bound(q, w, rate);
+    ASSERT_LT(tolerance, 1e-4) << "w = " << w;
+    const Complex realised = biquad_cascade_response(q, w, rate);
+    EXPECT_LT(relative_error(realised, continuous_response(tf, Complex(0.0, w))), tolerance)
+        << "w = " << w;
+    EXPECT_LT(relative_error(realised, tustin_image(tf, w, rate)), float_bound(q, w, rate))
         << "w = " << w;
   }
+}
+
+TEST(BiquadCascade, SixthOrderQStepSettlesToItsDcGainAt10kHz) {
+  // A unit step from rest through the float runtime for 300 s: 24 time constants of the slowest
+  // pole (0.081 rad/s), so the transient is below e^-24 = 4e-11 of its size. What remains is the
+  // accumulators' dead band, bounded from the frozen state by dead_band_bound(): the increment
+  // A2 (y* - y) of an accumulator s2 ~ A1 y is resolved only to ulp(s2) / 2, i.e. about
+  // u (A1 / A2) ~ u / (p_slow T) = 7e-3 relative for the slow section, and as much for the
+  // section whose fast zero makes |s2| ~ 1.4. The bound evaluates to ~ 1.3e-2 (asserted below
+  // 2e-2); measured 1.7e-3. (z form: 2.9e-1.) With settle, the same cascade starts and stays
+  // at its DC gain (tested below for the actuator).
+  const double rate = 10000.0;
+  const ContinuousTf tf = reference_q();
+  const BiquadCascade q = design_ok(tf, rate);
+  const double dc = tf.num[6] / tf.den[6];
+  BiquadState state;
+  float y = 0.0f;
+  for (int k = 0; k < 3000000; ++k) y = biquad_cascade_step(q, state, 1.0f);
+  const BiquadState before = state;
+  EXPECT_EQ(biquad_cascade_step(q, state, 1.0f), y);
+  ASSERT_EQ(std::memcmp(&before, &state, sizeof state), 0) << "state not frozen";
+  const double bound = dead_band_bound(q, state, 1.0f);
+  EXPECT_LT(bound, 2e-2);
+  EXPECT_NEAR(dbl(y), dc, bound * dc);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -205,21 +340,22 @@ TEST(TustinDesign, EighthOrderButterworthDecomposesIntoFourSections) {
   const ContinuousTf tf = butterworth8(wc);
   const BiquadCascade q = design_ok(tf, rate);
   ASSERT_EQ(q.count, 4);
-  for (int i = 0; i < 4; ++i) EXPECT_NE(q.section[i].a2, 0.0f);
+  for (int i = 0; i < 4; ++i) EXPECT_NE(q.section[i].A2, 0.0f);
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, 0.0, rate)), 1.0, 1e-6);
   // Exact Tustin image: only float rounding remains. The most resonant section (zeta = 0.195)
-  // has poles at |z| = 0.94, sensitivity ~ 1/(1 - |z|) = 17 per coefficient: 5 u * 17 * 4
-  // sections = 2e-5; we use 3e-5. (Here every q_dc is ~0.08, so float_bound adds nothing.)
+  // has cond ~ 1 + 1 / (2 zeta) = 3.6 at its resonance: float_bound stays below 3.5e-6 over the
+  // grid, measured errors below a fifth of it (the z form's sensitivity 1 / (1 - |z|) = 17 per
+  // coefficient needed 3e-5).
   for (double w : {1.0, 10.0, 50.0, 100.0, 200.0, 300.0, 314.0, 400.0, 600.0, 1000.0, 2000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-              3e-5)
+              float_bound(q, w, rate))
         << "w = " << w;
   }
-  // Against the continuous response itself: warping bound plus the same 3e-5.
+  // Against the continuous response itself: warping bound plus the same float bound.
   for (double w : {1.0, 10.0, 30.0, 60.0, 100.0, 150.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate),
                              continuous_response(tf, Complex(0.0, w))),
-              warping_bound(tf, w, rate) + 3e-5)
+              warping_bound(tf, w, rate) + float_bound(q, w, rate))
         << "w = " << w;
   }
 }
@@ -227,7 +363,8 @@ TEST(TustinDesign, EighthOrderButterworthDecomposesIntoFourSections) {
 TEST(TustinDesign, EighthOrderButterworthPrewarpedHasMinus3dBAtCutoff) {
   const double wc = 2.0 * kPi * 50.0, rate = 1000.0;
   const BiquadCascade q = design_ok(butterworth8(wc), rate, wc);
-  EXPECT_NEAR(std::abs(biquad_cascade_response(q, wc, rate)), 1.0 / std::sqrt(2.0), 3e-5);
+  EXPECT_NEAR(std::abs(biquad_cascade_response(q, wc, rate)), 1.0 / std::sqrt(2.0),
+              float_bound(q, wc, rate) / std::sqrt(2.0));
 }
 
 TEST(TustinDesign, EighthOrderButterworthStepResponseSettlesToDcGain) {
@@ -235,12 +372,17 @@ TEST(TustinDesign, EighthOrderButterworthStepResponseSettlesToDcGain) {
   BiquadState state;
   float y = 0.0f;
   float peak = 0.0f;
-  // Slowest section: zeta wc = 0.195 * 314 = 61 /s, so 3000 samples (3 s) is 180 time constants.
+  // Slowest section: zeta wc = 0.195 * 314 = 61 /s, so 3000 samples (3 s) is 180 time constants:
+  // the state is frozen in its dead band (A2 ~ 0.1, so ~ u per section; bound ~ 2e-6).
   for (int k = 0; k < 3000; ++k) {
     y = biquad_cascade_step(q, state, 1.0f);
     peak = std::fmax(peak, y);
   }
-  EXPECT_NEAR(static_cast<double>(y), 1.0, 1e-5);
+  const BiquadState before = state;
+  biquad_cascade_step(q, state, 1.0f);
+  ASSERT_EQ(std::memcmp(&before, &state, sizeof state), 0) << "state not frozen";
+  EXPECT_LT(dead_band_bound(q, state, 1.0f), 1e-5);
+  EXPECT_NEAR(static_cast<double>(y), 1.0, dead_band_bound(q, state, 1.0f));
   EXPECT_GT(peak, 1.05f);  // an 8th-order Butterworth overshoots its step (about 14 %) ...
   EXPECT_LT(peak, 1.25f);  // ... but boundedly
 }
@@ -253,19 +395,20 @@ TEST(TustinDesign, FirstOrderHighPassHasZeroDcAndUnitHighFrequencyGain) {
   const ContinuousTf tf = make_tf({1.0, 0.0}, {1.0, 10.0});
   const BiquadCascade q = design_ok(tf, rate);
   ASSERT_EQ(q.count, 1);
-  EXPECT_EQ(std::abs(biquad_cascade_response(q, 0.0, rate)), 0.0);       // b0 + b1 == 0 exactly
+  EXPECT_EQ(q.section[0].B1, 0.0f);  // the zero at s = 0 is exactly at d = 0
+  EXPECT_EQ(std::abs(biquad_cascade_response(q, 0.0, rate)), 0.0);
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, kPi * rate, rate)), 1.0, 1e-6);  // z = -1
   for (double w : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
     EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-              float_bound(q));
+              float_bound(q, w, rate, Normalised::kAtNyquist));
   }
-  // A step decays as exp(-10 t), to 2e-9 after 2 s. What remains is float rounding: about u per
-  // sample injected into s1 (|s1| ~ 1), amplified at DC by 1/(1 + a1) = 100: bound 2 u / (1 + a1).
+  // A step decays as exp(-10 t), to 2e-9 after 2 s. What remains is the accumulator's dead
+  // band: s1 -> -b0 (in [0.5, 1), half ulp 2^-25) stops once |A1 y| (its increment, B1 = 0) is
+  // below 2^-25: |y| <= 2^-25 / A1 = 3e-6 (A1 = 0.01). (z form: 2 u / (1 + a1) = 1.2e-5.)
   BiquadState state;
   float y = 0.0f;
   for (int k = 0; k < 2000; ++k) y = biquad_cascade_step(q, state, 1.0f);
-  const double rounding = 2.0 * std::ldexp(1.0, -24) / (1.0 + static_cast<double>(q.section[0].a1));
-  EXPECT_NEAR(static_cast<double>(y), 0.0, rounding + 2e-9);
+  EXPECT_NEAR(static_cast<double>(y), 0.0, 1.01 * 0x1p-25 / dbl(q.section[0].A1) + 2e-9);
 }
 
 TEST(TustinDesign, SecondOrderHighPassAndBandPass) {
@@ -281,10 +424,12 @@ TEST(TustinDesign, SecondOrderHighPassAndBandPass) {
   ASSERT_EQ(bp.count, 1);
   EXPECT_EQ(std::abs(biquad_cascade_response(bp, 0.0, rate)), 0.0);
   for (double w : {1.0, 5.0, 10.0, 20.0, 100.0, 1000.0}) {
-    EXPECT_LT(relative_error(biquad_cascade_response(hp, w, rate), tustin_image(high_pass, w, rate)),
-              float_bound(hp));
-    EXPECT_LT(relative_error(biquad_cascade_response(bp, w, rate), tustin_image(band_pass, w, rate)),
-              float_bound(bp));
+    const Complex hp_image = tustin_image(high_pass, w, rate);
+    const Complex bp_image = tustin_image(band_pass, w, rate);
+    EXPECT_LT(relative_error(biquad_cascade_response(hp, w, rate), hp_image),
+              float_bound(hp, w, rate, Normalised::kAtNyquist));
+    EXPECT_LT(relative_error(biquad_cascade_response(bp, w, rate), bp_image),
+              float_bound(bp, w, rate, Normalised::kNowhere));
   }
 }
 
@@ -300,7 +445,7 @@ TEST(TustinDesign, MixedOrdersAndOddDegree) {
       make_tf(multiply(multiply({1.0, 30.0}, {1.0, 40.0}), {1.0, 60.0}), real_poles),
       // a complex zero pair (notch at 50 rad/s) over a real pair and a first-order pole
       make_tf(multiply({1.0, 0.0, 2500.0}, {0.5}), multiply({1.0, 40.0, 2500.0}, {1.0, 80.0})),
-      // slow poles (1, 2, 5 rad/s at 1 kHz): poorly conditioned in float, still within the bound
+      // slow poles (1, 2, 5 rad/s at 1 kHz): poorly conditioned in the z form, not in delta form
       make_tf({10.0}, multiply(multiply({1.0, 1.0}, {1.0, 2.0}), {1.0, 5.0})),
   };
   for (int i = 0; i < 5; ++i) {
@@ -313,27 +458,30 @@ TEST(TustinDesign, MixedOrdersAndOddDegree) {
     // over the distance to it, checked separately below.)
     for (double w : {0.5, 3.0, 10.0, 30.0, 100.0, 1000.0}) {
       EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), tustin_image(tf, w, rate)),
-                float_bound(q))
+                float_bound(q, w, rate))
           << "case " << i << " w = " << w;
     }
   }
   // Notch depth (case 3, zeros at +-50j). Its discrete image sits at w_n = 2 rate atan(50 / c)
-  // (c = 2 rate); float b1 moves the zero angle by ~ u / sin(w_n T) = 1.2e-6 rad, i.e. 1.2e-3 rad/s,
-  // so |H(w_n)| / |H(0)| ~ 2 * 50 * 1.2e-3 / 2500 = 5e-5. Bound used: 1e-3.
+  // (c = 2 rate). In delta form the numerator is b0 d^2 + B d + B (B1 == B2: one double rounded
+  // once), i.e. z form b2 == b0: the float zeros stay exactly on |z| = 1, at cos theta =
+  // 1 - B / (2 b0). Rounding b0 and B moves theta by <= 2 u (B / b0) / (2 sin theta) = 3e-9 rad,
+  // i.e. 3e-6 rad/s, so |H(w_n)| / |H(0)| ~ 2 * 50 * 3e-6 / 2500 = 1.2e-7. Bound used: 1e-6
+  // (the z form needed 1e-3).
   {
     const BiquadCascade notch = design_ok(cases[3], rate);
+    const int s = notch.section[0].B2 == notch.section[0].B1 ? 0 : 1;
+    EXPECT_EQ(notch.section[s].B1, notch.section[s].B2);
     const double w_n = 2.0 * rate * std::atan(50.0 / (2.0 * rate));
     EXPECT_LT(std::abs(biquad_cascade_response(notch, w_n, rate)) /
                   std::abs(biquad_cascade_response(notch, 0.0, rate)),
-              1e-3);
+              1e-6);
   }
-  // Three real poles make exactly one first-order section (b2 = a2 = 0).
+  // Three real poles make exactly one first-order section (B2 = A2 = 0).
   const BiquadCascade q = design_ok(cases[1], rate);
-  int first_order = 0;
-  for (int i = 0; i < q.count; ++i) {
-    first_order += (q.section[i].a2 == 0.0f && q.section[i].b2 == 0.0f) ? 1 : 0;
-  }
-  EXPECT_EQ(first_order, 1);
+  int first_order_count = 0;
+  for (int i = 0; i < q.count; ++i) first_order_count += first_order(q.section[i]) ? 1 : 0;
+  EXPECT_EQ(first_order_count, 1);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -458,8 +606,10 @@ TEST(TustinDesign, ErrorMessages) {
 
 TEST(BiquadCascade, SettleGivesSteadyStateFromTheFirstSample) {
   const float x = 0.7f;
-  // Butterworth (DC gain 1) and a lead-lag with DC gain 2.5 at 1 kHz: float rounding in the
-  // recursion is amplified at DC by at most 1/(1 + a1 + a2) ~ 10, far below 1e-5.
+  // Butterworth (DC gain 1) and a lead-lag with DC gain 2.5 at 1 kHz: settle puts each state at
+  // the fixed point rounded to float (a few u); the increments that rounding leaves are far
+  // below half an ulp of the accumulators (dead band ~ u per section here), so the state stays
+  // put: 1e-6 covers it.
   const BiquadCascade filters[] = {
       design_ok(butterworth8(2.0 * kPi * 50.0), 1000.0),
       design_ok(make_tf({0.25, 5.0}, {0.1, 2.0}), 1000.0),
@@ -471,30 +621,34 @@ TEST(BiquadCascade, SettleGivesSteadyStateFromTheFirstSample) {
     const double expected = dc_gain[f] * static_cast<double>(x);
     for (int k = 0; k < 2000; ++k) {
       const double y = static_cast<double>(biquad_cascade_step(filters[f], state, x));
-      ASSERT_NEAR(y, expected, 1e-5 * expected) << "filter " << f << " sample " << k;
+      ASSERT_NEAR(y, expected, 1e-6 * expected) << "filter " << f << " sample " << k;
     }
   }
 }
 
 TEST(BiquadCascade, SettleOnSlowPolesAtHighRate) {
-  // The actuator model at 10 kHz: the first samples match the DC gain to 1e-5. Over time the
-  // float recursion drifts to its own fixed point: state rounding (~9 u |y| per sample) is
-  // amplified at DC by 1/q_dc = 1.7e5, bounding the drift by ~9 u / q_dc = 9e-2; it is
-  // measured at about 2e-3.
+  // The actuator model at 10 kHz. The z form drifted to its own fixed point, ~2e-3 off (state
+  // rounding amplified at DC by 1 / (1 + a1 + a2) = 1.7e5). In delta form settle's rounding
+  // (a few u) leaves an s2 increment of ~ A2 * u * y = 4e-13, far below half an ulp of
+  // s2 ~ 4e-3 (2.3e-10): the state is frozen from the first sample, so every sample of 2 s
+  // matches the DC gain to a few u; 1e-6 covers it.
   const BiquadCascade q = design_ok(make_tf({-5.014, 578.0}, {1.0, 35.59, 604.0}), 10000.0);
   const double expected = 578.0 / 604.0;
   BiquadState state;
   biquad_cascade_settle(q, state, 1.0f);
-  double y = 0.0;
   for (int k = 0; k < 20000; ++k) {
-    y = static_cast<double>(biquad_cascade_step(q, state, 1.0f));
-    if (k < 10) {
-      ASSERT_NEAR(y, expected, 1e-5 * expected) << "sample " << k;
-    }
+    const double y = static_cast<double>(biquad_cascade_step(q, state, 1.0f));
+    ASSERT_NEAR(y, expected, 1e-6 * expected) << "sample " << k;
   }
-  const double q_dc = 1.0 + static_cast<double>(q.section[0].a1) +
-                      static_cast<double>(q.section[0].a2);
-  EXPECT_NEAR(y, expected, 9.0 * std::ldexp(1.0, -24) / q_dc * expected);
+  // From rest instead, the step ends frozen within the dead band: ulp(s2) / (2 A2) = 3.9e-5.
+  BiquadState rest;
+  float y = 0.0f;
+  for (int k = 0; k < 100000; ++k) y = biquad_cascade_step(q, rest, 1.0f);
+  const BiquadState before = rest;
+  biquad_cascade_step(q, rest, 1.0f);
+  ASSERT_EQ(std::memcmp(&before, &rest, sizeof rest), 0) << "state not frozen";
+  EXPECT_LT(dead_band_bound(q, rest, 1.0f), 1e-4);
+  EXPECT_NEAR(dbl(y), expected, dead_band_bound(q, rest, 1.0f) * expected);
 }
 
 TEST(BiquadCascade, SettleOnHighPassGivesZero) {
@@ -503,6 +657,104 @@ TEST(BiquadCascade, SettleOnHighPassGivesZero) {
   biquad_cascade_settle(q, state, 2.0f);
   for (int k = 0; k < 100; ++k) {
     EXPECT_NEAR(static_cast<double>(biquad_cascade_step(q, state, 2.0f)), 0.0, 1e-6);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// z-form conversion and the delta-form stability test.
+
+TEST(Biquad, FromZConvertsToDeltaForm) {
+  // First order y = 0.01 x + 0.99 y[-1]: B1 = b0 + b1 = 0.01, A1 = 1 + a1 = 0.01, B2 = A2 = 0.
+  const Biquad lag = biquad_from_z(0.01, 0.0, 0.0, -0.99, 0.0);
+  EXPECT_EQ(lag.b0, 0.01f);
+  EXPECT_NEAR(dbl(lag.B1), 0.01, kU * 0.01);
+  EXPECT_NEAR(dbl(lag.A1), 0.01, kU * 0.01);
+  EXPECT_EQ(lag.B2, 0.0f);
+  EXPECT_EQ(lag.A2, 0.0f);
+  // The default section is the z form's identity b0 = 1: stable (pole at z = 0), unit gain.
+  const Biquad identity = biquad_from_z(1.0, 0.0, 0.0, 0.0, 0.0);
+  EXPECT_TRUE(identity.b0 == Biquad{}.b0 && identity.B1 == Biquad{}.B1 &&
+              identity.B2 == Biquad{}.B2 && identity.A1 == Biquad{}.A1 &&
+              identity.A2 == Biquad{}.A2);
+  EXPECT_TRUE(biquad_is_stable(Biquad{}));
+  BiquadCascade unit;
+  unit.count = 1;
+  unit.gain = 1.0f;
+  BiquadState unit_state;
+  for (float x : {0.25f, -3.0f, 7.5f}) EXPECT_EQ(biquad_cascade_step(unit, unit_state, x), x);
+  EXPECT_LT(std::abs(biquad_cascade_response(unit, 300.0, 1000.0) - 1.0), 1e-15);
+  // A resonant second-order section: its response equals the z form's (evaluated in double)
+  // within float_bound (no re-normalisation here).
+  const double b0 = 0.2, b1 = -0.1, b2 = 0.05, a1 = -1.6, a2 = 0.81;  // poles |z| = 0.9
+  BiquadCascade q;
+  q.count = 1;
+  q.gain = 1.0f;
+  q.section[0] = biquad_from_z(b0, b1, b2, a1, a2);
+  EXPECT_NEAR(dbl(q.section[0].A1), 2.0 + a1, kU * 0.4);
+  EXPECT_NEAR(dbl(q.section[0].A2), 1.0 + a1 + a2, kU * 0.21);
+  EXPECT_NEAR(dbl(q.section[0].B1), 2.0 * b0 + b1, kU * 0.3);
+  EXPECT_NEAR(dbl(q.section[0].B2), b0 + b1 + b2, kU * 0.15);
+  for (double w : {0.0, 10.0, 100.0, 300.0, 1000.0, 3000.0}) {
+    const Complex z1 = std::exp(Complex(0.0, -w / 1000.0));
+    const Complex z_form = (b0 + z1 * (b1 + z1 * b2)) / (1.0 + z1 * (a1 + z1 * a2));
+    EXPECT_LT(relative_error(biquad_cascade_response(q, w, 1000.0), z_form),
+              float_bound(q, w, 1000.0, Normalised::kNowhere))
+        << "w = " << w;
+  }
+}
+
+// The z-form triangle |a2| < 1, |a1| < 1 + a2 (in double), for comparison.
+bool triangle(double a1, double a2) { return std::abs(a2) < 1.0 && std::abs(a1) < 1.0 + a2; }
+
+TEST(Biquad, StabilityIsDecidedInDeltaForm) {
+  const auto delta = [](float A1, float A2, float B2 = 1.0f) {
+    return Biquad{1.0f, 0.0f, B2, A1, A2};
+  };
+  // Stable region 0 < A2 < A1 < 2 + A2 / 2, and each edge excluded.
+  EXPECT_TRUE(biquad_is_stable(delta(0.5f, 0.1f)));
+  EXPECT_FALSE(biquad_is_stable(delta(0.0f, 0.0f, 0.0f)));  // z^2 - 2z + 1: double pole at 1
+  EXPECT_FALSE(biquad_is_stable(delta(0.5f, 0.0f)));        // a pole at z = 1 (B2 != 0)
+  EXPECT_FALSE(biquad_is_stable(delta(0.5f, -0.01f)));      // a real pole above 1
+  EXPECT_FALSE(biquad_is_stable(delta(0.5f, 0.5f)));        // a2 = 1: a pair on |z| = 1
+  EXPECT_FALSE(biquad_is_stable(delta(0.4f, 0.5f)));        // a2 > 1
+  EXPECT_FALSE(biquad_is_stable(delta(4.0f, 4.0f)));        // z^2 + 2z + 1: double pole at -1
+  EXPECT_TRUE(biquad_is_stable(delta(2.0f, 0.25f)));        // 2 A1 - 4 = 0 < A2
+  EXPECT_FALSE(biquad_is_stable(delta(2.5f, 1.0f)));        // 2 A1 - 4 = A2: a pole at z = -1
+  // First order (A2 = B2 = 0): the pole 1 - A1 inside iff 0 < A1 < 2.
+  EXPECT_TRUE(biquad_is_stable(delta(0.01f, 0.0f, 0.0f)));
+  EXPECT_TRUE(biquad_is_stable(delta(1.99f, 0.0f, 0.0f)));
+  EXPECT_FALSE(biquad_is_stable(delta(2.0f, 0.0f, 0.0f)));
+  EXPECT_FALSE(biquad_is_stable(delta(-0.01f, 0.0f, 0.0f)));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(biquad_is_stable(delta(nan, 0.1f)));
+  EXPECT_FALSE(biquad_is_stable(delta(0.5f, nan)));
+  EXPECT_FALSE(biquad_is_stable(delta(nan, 0.0f, 0.0f)));
+  // A very slow stable pair (poles at z = 1 - 1e-5 and 1 - 1e-7): A1 = 1.01e-5, A2 = 1e-12.
+  // Float z-form a1, a2 would put it on the triangle's edge (1 + a1 + a2 rounds to 0 or
+  // below); the delta coefficients decide it exactly.
+  EXPECT_TRUE(biquad_is_stable(delta(1.01e-5f, 1e-12f)));
+  const double a1_float = dbl(static_cast<float>(-2.0 + 1.01e-5));
+  const double a2_float = dbl(static_cast<float>(1.0 - 1.01e-5 + 1e-12));
+  EXPECT_EQ(std::fmod(1.0 + a1_float + a2_float, 0x1p-24), 0.0);  // cannot be 1e-12
+  // Grid over the (a1, a2) plane against the triangle, away from its edges (margin 1e-6).
+  int checked = 0;
+  for (int i = -25; i <= 25; ++i) {
+    for (int j = -13; j <= 13; ++j) {
+      const double a1 = 2.5 * i / 25.0 + 1e-3, a2 = 1.3 * j / 13.0 + 1e-3;
+      const double edge = std::min({std::abs(std::abs(a2) - 1.0), std::abs(1.0 + a1 + a2),
+                                    std::abs(1.0 - a1 + a2)});
+      if (edge < 1e-6) continue;
+      EXPECT_EQ(biquad_is_stable(biquad_from_z(1.0, 0.0, 1.0, a1, a2)), triangle(a1, a2))
+          << "a1 = " << a1 << ", a2 = " << a2;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  // Every section tustin_design makes is stable by this test.
+  for (const BiquadCascade& q : {design_ok(butterworth8(2.0 * kPi * 50.0), 1000.0),
+                                 design_ok(reference_q(), 10000.0),
+                                 design_ok(make_tf({10.0}, {1.0, 1.0}), 10000.0)}) {
+    for (int i = 0; i < q.count; ++i) EXPECT_TRUE(biquad_is_stable(q.section[i])) << i;
   }
 }
 

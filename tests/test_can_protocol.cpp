@@ -213,18 +213,20 @@ TEST(CanProtocol, QBiquadsAreWrittenThenCommittedOnlyIfStable) {
     rig.send(0x1C1, {static_cast<std::uint8_t>(index), 0, b[0], b[1], b[2], b[3]});
     return ack_value(rig, static_cast<std::uint16_t>(index), status);
   };
-  // One first-order low-pass section y = 0.01 x + 0.99 y[-1]: b0 0.01, a1 -0.99.
-  write(20, 0.01f), write(21, 0.0f), write(22, 0.0f), write(23, -0.99f), write(24, 0.0f);
+  // One first-order low-pass section y = 0.01 x + 0.99 y[-1] (z form b0 0.01, a1 -0.99), in
+  // delta form: b0 0.01, B1 = b0 + b1 = 0.01, B2 0, A1 = 1 + a1 = 0.01, A2 0.
+  write(20, 0.01f), write(21, 0.01f), write(22, 0.0f), write(23, 0.01f), write(24, 0.0f);
   write(40, 1.0f), write(41, 1.0f);
   EXPECT_EQ(rig.joint.servo.q_filter.count, 0);  // pending until committed
   write(42, 1.0f);
   EXPECT_EQ(status, 0);
   EXPECT_EQ(rig.joint.servo.q_filter.count, 1);
-  EXPECT_FLOAT_EQ(rig.joint.servo.q_filter.section[0].a1, -0.99f);
-  write(23, -2.0f), write(24, 1.0f);  // z^2 - 2z + 1: a double pole on the unit circle
+  EXPECT_FLOAT_EQ(rig.joint.servo.q_filter.section[0].A1, 0.01f);
+  // z^2 - 2z + 1, a double pole on the unit circle: A1 = 2 + a1 = 0, A2 = 1 + a1 + a2 = 0.
+  write(23, 0.0f), write(24, 0.0f);
   write(42, 1.0f);
   EXPECT_EQ(status, static_cast<int>(ParamStatus::kBadValue));
-  EXPECT_FLOAT_EQ(rig.joint.servo.q_filter.section[0].a1, -0.99f);
+  EXPECT_FLOAT_EQ(rig.joint.servo.q_filter.section[0].A1, 0.01f);
 }
 
 TEST(CanProtocol, WatchdogLatchesUntilClearFaults) {

@@ -12,7 +12,7 @@ constexpr ParamSpec kQCoefficient{kQCoefficientBase, "q.coefficient", "", true};
 float* q_coefficient(BiquadCascade& q, std::uint16_t index) {
   const int k = index - kQCoefficientBase, section = k / 5, c = k % 5;
   Biquad& b = q.section[section];
-  float* const coefficients[5] = {&b.b0, &b.b1, &b.b2, &b.a1, &b.a2};
+  float* const coefficients[5] = {&b.b0, &b.B1, &b.B2, &b.A1, &b.A2};  // delta form
   return coefficients[c];
 }
 

@@ -23,7 +23,8 @@ struct ParamSpec {
   bool writable;
 };
 
-// Indices 20..39: Q section s (0..3), coefficient c (b0 b1 b2 a1 a2) at 20 + 5 s + c.
+// Indices 20..39: Q section s (0..3), delta-form coefficient c (b0 B1 B2 A1 A2, see
+// firmware/biquad.hpp) at 20 + 5 s + c.
 inline constexpr std::uint16_t kQCoefficientBase = 20;
 
 // clang-format off
@@ -54,7 +55,5 @@ inline constexpr int kParamCount = static_cast<int>(sizeof(kParams) / sizeof(kPa
 
 // The spec for an index, or nullptr; Q coefficients (20..39) get a shared spec.
 const ParamSpec* find_param(std::uint16_t index);
-// Index of a parameter by name (also "q.section[S].b0" .. "a2"), or -1.
-int param_index(const char* name);
 
 }  // namespace jtf::can

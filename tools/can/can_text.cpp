@@ -98,8 +98,8 @@ std::string markdown_param_table() {
   for (const ParamSpec& p : kParams)
     out << "| " << p.index << " | " << p.name << " | " << p.unit << " | "
         << (p.writable ? "yes" : "no") << " |\n";
-  out << "| 20 + 5 s + c | q.section[s].{b0,b1,b2,a1,a2} (s = 0..3, c = 0..4), pending until "
-         "q.commit | | yes |\n";
+  out << "| 20 + 5 s + c | q.section[s].{b0,B1,B2,A1,A2} delta form (s = 0..3, c = 0..4), "
+         "pending until q.commit | | yes |\n";
   return out.str();
 }
 

@@ -29,17 +29,20 @@ std::string list(const Polynomial& p, int digits) {
   return out + "]";
 }
 
-// {"gain": g, "sections": [{"b0": ..}, ..]}: valid JSON and valid YAML flow style.
+// {"rate_Hz": r, "gain": g, "form": "delta", "sections": [{"b0": .., "B1": .., ..}, ..]}:
+// valid JSON and valid YAML flow style. The sections are the firmware's delta-form fields
+// (firmware/biquad.hpp: (b0 + B1 d^-1 + B2 d^-2) / (1 + A1 d^-1 + A2 d^-2), d = z - 1).
 std::string sos_text(const BiquadCascade& sos, double rate_Hz) {
   std::string out = "{\"rate_Hz\": " + num(rate_Hz) + ", \"gain\": " +
-                    num(static_cast<double>(sos.gain), 9) + ", \"sections\": [";
+                    num(static_cast<double>(sos.gain), 9) + ", \"form\": \"delta\"" +
+                    ", \"sections\": [";
   for (int i = 0; i < sos.count; ++i) {
     const Biquad& b = sos.section[i];
     out += std::string(i ? ", " : "") + "{\"b0\": " + num(static_cast<double>(b.b0), 9) +
-           ", \"b1\": " + num(static_cast<double>(b.b1), 9) +
-           ", \"b2\": " + num(static_cast<double>(b.b2), 9) +
-           ", \"a1\": " + num(static_cast<double>(b.a1), 9) +
-           ", \"a2\": " + num(static_cast<double>(b.a2), 9) + "}";
+           ", \"B1\": " + num(static_cast<double>(b.B1), 9) +
+           ", \"B2\": " + num(static_cast<double>(b.B2), 9) +
+           ", \"A1\": " + num(static_cast<double>(b.A1), 9) +
+           ", \"A2\": " + num(static_cast<double>(b.A2), 9) + "}";
   }
   return out + "]}";
 }

@@ -34,7 +34,7 @@ const FieldSpec& field(Function f, int i) { return find_frame(static_cast<std::u
 int param_by_name(const std::string& name) {
   for (const ParamSpec& p : kParams)
     if (name == p.name) return p.index;
-  static const char* const kCoefficients[5] = {"b0", "b1", "b2", "a1", "a2"};
+  static const char* const kCoefficients[5] = {"b0", "B1", "B2", "A1", "A2"};  // delta form
   for (int s = 0; s < 4; ++s)
     for (int c = 0; c < 5; ++c)
       if (name == "q.section[" + std::to_string(s) + "]." + kCoefficients[c])
