@@ -31,3 +31,13 @@ foreach(pair test_sensor_tools:jtf_sensor test_ident:jtf_ident test_design_q:jtf
     target_compile_definitions(${name} PRIVATE JTF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()
+
+# SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
+# QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
+# native, hence the lock.
+foreach(script socketcan_smoke socketcan_jointd socketcan_canopen)
+  add_test(NAME ${script}
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
+  set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600
+    ENVIRONMENT "JTF_BIN=${CMAKE_BINARY_DIR}/bin")
+endforeach()

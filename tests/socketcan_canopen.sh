@@ -48,6 +48,8 @@ wait_for 30 zeroed || fail "the torque sensor's auto-zero did not finish"
 cansend vcan0 041#01
 cansend vcan0 081#0000003F00000000
 wait_for 60 theta_near 0.5 || fail "no tracking through the drive (last theta $(last_theta))"
+sleep 2
+theta_near 0.5 || fail "did not settle at 0.5 rad through the drive (last theta $(last_theta))"
 echo "ok: tracked 0.5 rad through the CiA 402 drive (theta $(last_theta))"
 cansend vcan0 041#00
 kill -TERM "$jointd"

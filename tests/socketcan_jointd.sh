@@ -52,6 +52,8 @@ wait_for 30 zeroed || fail "the torque sensor's auto-zero did not finish"
 eval "${lines[0]}"   # enable
 eval "${lines[1]}"   # position setpoint 0.5 rad
 wait_for 60 theta_near 0.5 || fail "joint did not reach 0.5 rad (last theta $(last_theta))"
+sleep 2
+theta_near 0.5 || fail "joint did not settle at 0.5 rad (last theta $(last_theta))"
 echo "ok: README lines moved the joint to $(last_theta) rad"
 
 # 2. Telemetry and heartbeats with a sequence counter that counts up.
