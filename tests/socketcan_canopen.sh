@@ -2,32 +2,9 @@
 # SocketCAN integration test of the drive bus: jointd --drive canopen:vcan1 brings the simulated
 # CiA 402 drive up over vcan1 (NMT, SDO set-up, SYNC + PDOs) and tracks a position setpoint
 # given on the robot bus vcan0. Run it through tools/vcan-run.sh.
-set -euo pipefail
-repo=$(cd "$(dirname "$0")/.." && pwd)
-bin=${JTF_BIN:-$repo/build/host/bin}
-work=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; cat "$work/jointd.log" >&2 || true; exit 1; }
-wait_for() {
-  local limit=$1; shift
-  local end=$((SECONDS + limit))
-  until "$@"; do
-    ((SECONDS < end)) || return 1
-    sleep 0.1
-  done
-}
-decoded() { "$bin/jointctl" decode < "$work/robot.log"; }
-last_theta() { decoded | grep "node 1 TELEMETRY_MOTION" | tail -1 | sed 's/.*theta=\([^ ]*\).*/\1/'; }
-theta_near() { awk -v t="$(last_theta)" -v want="$1" 'BEGIN { d = t - want; exit !(t != "" && d < 0.02 && d > -0.02) }'; }
-zeroed() { decoded | grep "node 1 HEARTBEAT" | tail -1 | grep -Eq 'flags=(4|5|6|7) '; }
+source "$(dirname "$0")/socketcan_lib.sh"
 # The drive bus: the controlword of RPDO1 (0x201) reached 0x0F (operation enabled).
 drive_enabled() { grep -q " 201#0F00" "$work/drive.log"; }
-
-cat > "$work/rig.yaml" <<'YAML'
-servo: {rate_Hz: 1000, calibration: {autozero_samples: 100}}
-YAML
 candump -L vcan0 > "$work/robot.log" &
 pids+=($!)
 candump -L vcan1 > "$work/drive.log" &

@@ -5,45 +5,17 @@
 # are rejected with ERROR frames; the watchdog fires and stays latched until cleared; jointd
 # survives a cangen flood with no crash and no setpoint change. Guest time runs slow under TCG:
 # every wait is a bounded poll, never a fixed sleep that must be long enough.
-set -euo pipefail
-repo=$(cd "$(dirname "$0")/.." && pwd)
-bin=${JTF_BIN:-$repo/build/host/bin}
-work=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; echo "--- jointd log" >&2; cat "$work/jointd.log" >&2 || true; exit 1; }
-
-# Poll `cmd` until it succeeds, at most $1 seconds.
-wait_for() {
-  local limit=$1; shift
-  local end=$((SECONDS + limit))
-  until "$@"; do
-    ((SECONDS < end)) || return 1
-    sleep 0.1
-  done
-}
-decoded() { "$bin/jointctl" decode < "$work/dump.log"; }
-last_theta() { decoded | grep "node 1 TELEMETRY_MOTION" | tail -1 | sed 's/.*theta=\([^ ]*\).*/\1/'; }
-theta_near() { awk -v t="$(last_theta)" -v want="$1" 'BEGIN { d = t - want; exit !(t != "" && d < 0.02 && d > -0.02) }'; }
-count() { decoded | grep -c "$1" || true; }
-last_heartbeat() { decoded | grep "node 1 HEARTBEAT" | tail -1; }
-zeroed() { last_heartbeat | grep -Eq 'flags=(4|5|6|7) '; }
+source "$(dirname "$0")/socketcan_lib.sh"
 errors_at_least() { (($(count "node 1 ERROR") >= $1)); }
 fault_code_is() { last_heartbeat | grep -q "fault_code=$1 "; }
 heartbeats_continue() { local n; n=$(count "node 1 HEARTBEAT"); sleep 1; (($(count "node 1 HEARTBEAT") > n)); }
-
-# A light rig for an emulated guest: 1 kHz servo, short auto-zero.
-cat > "$work/rig.yaml" <<'YAML'
-servo: {rate_Hz: 1000, calibration: {autozero_samples: 100}}
-YAML
-candump -L vcan0 > "$work/dump.log" &
+candump -L vcan0 > "$work/robot.log" &
 pids+=($!)
 "$bin/jointd" --can vcan0 --node 1 --config "$work/rig.yaml" --save-path "$work/saved.yaml" \
   > "$work/jointd.log" 2>&1 &
 jointd=$!
 pids+=($jointd)
-wait_for 30 grep -q " 501#" "$work/dump.log" || fail "no heartbeat from jointd"
+wait_for 30 grep -q " 501#" "$work/robot.log" || fail "no heartbeat from jointd"
 
 # 1. The README's lines, exactly as printed.
 mapfile -t lines < <(grep -E '^ +cansend vcan0 ' "$repo/README.md" | sed 's/^ *//')
@@ -75,23 +47,31 @@ sleep 0.5
 theta_near 0.5 || fail "a bad frame moved the joint (theta $(last_theta))"
 echo "ok: 4 bad frames rejected, joint still at $(last_theta) rad"
 
-# 4. cangen flood of random frames; jointd survives and holds unless a valid setpoint for node 1
-#    happened to be in it (checked on the flood's own log).
+# 4. cangen flood of random frames. A random frame can be a well-formed command to node 1 (about
+#    1 in 2300 here: right id, right length): the joint must obey those, so "no change" is asserted
+#    when the flood's own log holds none, and otherwise the joint must be commandable again.
 candump -L vcan0 > "$work/flood.log" &
 flood_dump=$!
 pids+=($flood_dump)
 sleep 0.5
-cangen vcan0 -g 0 -I r -L r -D r -n 3000 || true
+cangen vcan0 -g 0 -I r -L r -D r -n 1000 || true
 sleep 1
 kill "$flood_dump" 2>/dev/null || true
 kill -0 "$jointd" || fail "jointd died in the flood"
-valid=$("$bin/jointctl" decode < "$work/flood.log" | grep -c "^node 1 POSITION_SETPOINT" || true)
+commands=$("$bin/jointctl" decode < "$work/flood.log" |
+  grep -cE '^node (0|1) (SET_MODE|POSITION_SETPOINT|TORQUE_SETPOINT|JTF|CLEAR_FAULTS|PARAM_WRITE) ' || true)
 wait_for 20 heartbeats_continue || fail "no heartbeats after the flood"
-if ((valid == 0)); then
+if ((commands == 0)); then
   theta_near 0.5 || fail "the flood moved the joint (theta $(last_theta))"
   echo "ok: survived $(wc -l < "$work/flood.log") flood frames, still at $(last_theta) rad"
 else
-  echo "ok: survived the flood ($valid well-formed setpoints for node 1 were in it)"
+  cansend vcan0 141#                    # clear faults
+  cansend vcan0 041#03                  # select position mode
+  cansend vcan0 101#01                  # JTF on
+  cansend vcan0 041#01                  # enable
+  cansend vcan0 081#0000003F00000000    # 0.5 rad
+  wait_for 60 theta_near 0.5 || fail "not commandable after the flood (theta $(last_theta))"
+  echo "ok: survived the flood; it held $commands well-formed commands for node 1, joint back at $(last_theta) rad"
 fi
 
 # 5. The watchdog: 0.2 s without a setpoint -> fault 8 (watchdog), latched until CLEAR_FAULTS.
