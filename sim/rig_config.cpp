@@ -314,6 +314,11 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
     d.read("seed", c.plant.disturbance.seed);
     d.read("amplitude_Nm", c.plant.disturbance.amplitude_Nm);
     d.read("start_s", c.plant.disturbance.start_s);
+    d.read("frequency_rad_s", c.plant.disturbance.frequency_rad_s);
+    d.read_choice("kind",
+                  {{"none", DisturbanceKind::kNone}, {"random", DisturbanceKind::kRandom},
+                   {"sine", DisturbanceKind::kSine}},
+                  c.plant.disturbance.kind);
     d.finish();
   }
   if (top.has("encoder")) {

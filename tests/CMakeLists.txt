@@ -35,7 +35,7 @@ endforeach()
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
 # native, hence the lock.
-foreach(script socketcan_smoke socketcan_jointd socketcan_canopen)
+foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune)
   add_test(NAME ${script}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600

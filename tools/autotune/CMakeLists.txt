@@ -1,6 +1,6 @@
 # jtf autotune: the identify -> design -> verify chain on the simulated joint.
-add_library(jtf_autotune STATIC autotune.cpp)
-target_link_libraries(jtf_autotune PUBLIC jtf_ident jtf_design_q jtf_experiments)
+add_library(jtf_autotune STATIC autotune.cpp can_autotune.cpp)
+target_link_libraries(jtf_autotune PUBLIC jtf_ident jtf_design_q jtf_experiments jtf_can jtf_hal_linux)
 target_compile_options(jtf_autotune PRIVATE -Wall -Wextra -Werror)
 
 target_sources(jtf PRIVATE cmd_autotune.cpp)

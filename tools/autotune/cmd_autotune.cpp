@@ -1,16 +1,19 @@
-// `jtf autotune [--config FILE] [--out Q.yaml]`: identify, design, load and verify Q on the sim.
+// `jtf autotune [--config FILE] [--out Q.yaml]`: identify, design, load and verify Q on the sim;
+// `jtf autotune --can IFACE --node N`: the same chain against a running joint over CAN.
 #include <iostream>
 #include <memory>
 
 #include "tools/autotune/autotune.hpp"
+#include "tools/autotune/can_autotune.hpp"
 #include "tools/jtf/commands.hpp"
 
 namespace jtf::tools {
 
 void add_autotune_command(CLI::App& app, Action& action) {
   struct Options {
-    std::string config_path, out_path;
+    std::string config_path, out_path, can_interface;
     AutotuneOptions autotune;
+    CanAutotuneOptions can;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("autotune", "identify H and G, design Q, verify it (sim)");
@@ -19,8 +22,22 @@ void add_autotune_command(CLI::App& app, Action& action) {
   cmd->add_option("--ident-seconds", o->autotune.ident_seconds, "each identification run");
   cmd->add_option("--ident-bandwidth-Hz", o->autotune.ident_bandwidth_Hz, "its disturbance band");
   cmd->add_option("--order-g", o->autotune.order_g, "denominator order of the G fit");
+  cmd->add_option("--can", o->can_interface, "run against a joint on this SocketCAN interface")
+      ->excludes("--config");
+  cmd->add_option("--node", o->can.node, "its node id")->check(CLI::Range(1, 63));
+  cmd->add_option("--seconds", o->can.seconds, "over CAN: each recording");
+  cmd->add_option("--max-h-std", o->can.max_h_std, "over CAN: ident's H band criterion");
   cmd->callback([o, &action] {
     action = [o] {
+      if (!o->can_interface.empty()) {
+        CanAutotuneOptions can = o->can;
+        can.interface = o->can_interface;
+        can.order_g = o->autotune.order_g;
+        const CanAutotuneResult r = autotune_over_can(can);
+        if (!o->out_path.empty()) write_q_file(o->out_path, q_yaml(r.spec, r.design));
+        std::cout << can_autotune_json(r) << std::endl;
+        return 0;
+      }
       sim::RigConfig rig = sim::default_rig_config();
       if (!o->config_path.empty()) rig = sim::load_rig_config(o->config_path, rig);
       const AutotuneResult r = autotune(rig, o->autotune);
