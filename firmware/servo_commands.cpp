@@ -154,8 +154,8 @@ CommandResult servo_set_jtf(Servo& s, bool enabled) {
 }
 
 void servo_clear_faults(Servo& s) {
+  // A latched fault has already disabled the servo; a healthy one keeps running.
   s.faults = kFaultNone;
-  s.mode = Mode::kDisabled;
 }
 
 }  // namespace jtf

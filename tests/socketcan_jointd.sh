@@ -48,22 +48,21 @@ theta_near 0.5 || fail "a bad frame moved the joint (theta $(last_theta))"
 echo "ok: 4 bad frames rejected, joint still at $(last_theta) rad"
 
 # 4. cangen flood of random frames. A random frame can be a well-formed command to node 1 (about
-#    1 in 2300 here: right id, right length): the joint must obey those, so "no change" is asserted
-#    when the flood's own log holds none, and otherwise the joint must be commandable again.
-candump -L vcan0 > "$work/flood.log" &
-flood_dump=$!
-pids+=($flood_dump)
-sleep 0.5
+#    1 in 2300 here: right id, right length), which the joint must obey: jointd's own count of
+#    accepted frames (parameter node.frames_accepted) tells whether any got through. None: the
+#    joint must not have moved. Some: it must still be commandable.
+get() { "$bin/jointctl" --can vcan0 --node 1 --timeout 3 get "$1"; }
+accepted_before=$(get node.frames_accepted) || fail "no answer to PARAM_READ"
 cangen vcan0 -g 0 -I r -L r -D r -n 1000 || true
 sleep 1
-kill "$flood_dump" 2>/dev/null || true
 kill -0 "$jointd" || fail "jointd died in the flood"
-commands=$("$bin/jointctl" decode < "$work/flood.log" |
-  grep -cE '^node (0|1) (SET_MODE|POSITION_SETPOINT|TORQUE_SETPOINT|JTF|CLEAR_FAULTS|PARAM_WRITE) ' || true)
 wait_for 20 heartbeats_continue || fail "no heartbeats after the flood"
+accepted_after=$(get node.frames_accepted) || fail "no answer after the flood"
+commands=$(awk -v a="$accepted_before" -v b="$accepted_after" 'BEGIN { print b - a - 1 }')
+rejected=$(get node.frames_rejected)
 if ((commands == 0)); then
   theta_near 0.5 || fail "the flood moved the joint (theta $(last_theta))"
-  echo "ok: survived $(wc -l < "$work/flood.log") flood frames, still at $(last_theta) rad"
+  echo "ok: survived 1000 random frames ($rejected rejected so far, none accepted), still at $(last_theta) rad"
 else
   cansend vcan0 141#                    # clear faults
   cansend vcan0 041#03                  # select position mode
@@ -71,7 +70,7 @@ else
   cansend vcan0 041#01                  # enable
   cansend vcan0 081#0000003F00000000    # 0.5 rad
   wait_for 60 theta_near 0.5 || fail "not commandable after the flood (theta $(last_theta))"
-  echo "ok: survived the flood; it held $commands well-formed commands for node 1, joint back at $(last_theta) rad"
+  echo "ok: survived the flood; jointd accepted $commands of its frames as commands, joint back at $(last_theta) rad"
 fi
 
 # 5. The watchdog: 0.2 s without a setpoint -> fault 8 (watchdog), latched until CLEAR_FAULTS.

@@ -164,6 +164,15 @@ TEST(Supervisor, FaultIsReportedUntilClearedAndRelatchesIfStillThere) {
   EXPECT_EQ(fault_code(rig.servo.faults), kFaultAdcRail);
 }
 
+TEST(Supervisor, ClearingFaultsOnAHealthyJointChangesNothing) {
+  Rig rig;
+  running(rig);
+  servo_clear_faults(rig.servo);
+  rig.tick();
+  EXPECT_EQ(rig.servo.mode, Mode::kTorque);
+  EXPECT_NEAR(rig.motor.last, 20.0f, 1e-4f);
+}
+
 TEST(Supervisor, DampedHoldOpposesTheVelocity) {
   ServoConfig c;
   c.supervisor.safe_reaction = SafeReaction::kDampedHold;

@@ -66,6 +66,9 @@ std::uint8_t joint_node_read_param(const JointNode& node, const Servo& servo,
     case 13: value = servo.sensor.sensor_offset_Nm; break;
     case 14: value = servo.config.rate_Hz; break;
     case 15: value = node.node_id; break;
+    case 16: value = static_cast<float>(node.frames_accepted); break;
+    case 17: value = static_cast<float>(node.frames_rejected); break;
+    case 18: value = static_cast<float>(node.frames_other_nodes); break;
     case 40: value = node.pending_q.gain; break;
     case 41: value = static_cast<float>(node.pending_q.count); break;
     case 42: value = 0.0f; break;
