@@ -55,10 +55,12 @@ void Plant::prepare(double h_s) {
 
 void Plant::advance(double dt_s) {
   if (!(dt_s > 0.0)) return;
-  const double steps = std::ceil(dt_s / config_.max_step_s * (1.0 - 1e-9));
-  const double h = dt_s / steps;
-  prepare(h);
-  for (int i = 0; i < static_cast<int>(steps); ++i) step(h);
+  if (dt_s != advance_dt_) {  // the servo period rarely changes: keep its sub-step split
+    advance_steps_ = static_cast<int>(std::ceil(dt_s / config_.max_step_s * (1.0 - 1e-9)));
+    advance_dt_ = dt_s;
+    prepare(dt_s / advance_steps_);
+  }
+  for (int i = 0; i < advance_steps_; ++i) step(prepared_h_);
 }
 
 void Plant::step(double h_s) {

@@ -55,6 +55,8 @@ class Plant {
   Eigen::MatrixXd A_, B_;  // continuous linear part; inputs [tau_Md, rotor torque, load torque]
   Discrete discrete_;
   double prepared_h_ = -1.0;
+  double advance_dt_ = -1.0;  // the last advance() period and its number of sub-steps
+  int advance_steps_ = 0;
   Eigen::VectorXd x_, x_next_;
   double tau_Md_ = 0.0, tau_d_ = 0.0, time_s_ = 0.0;
   Bridge bridge_;
