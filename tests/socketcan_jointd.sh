@@ -6,9 +6,9 @@
 # survives a cangen flood with no crash and no setpoint change. Guest time runs slow under TCG:
 # every wait is a bounded poll, never a fixed sleep that must be long enough.
 source "$(dirname "$0")/socketcan_lib.sh"
-errors_at_least() { (($(count "node 1 ERROR") >= $1)); }
+errors_at_least() { (($(count_id 541) >= $1)); }
 fault_code_is() { last_heartbeat | grep -q "fault_code=$1 "; }
-heartbeats_continue() { local n; n=$(count "node 1 HEARTBEAT"); sleep 1; (($(count "node 1 HEARTBEAT") > n)); }
+heartbeats_continue() { local n; n=$(count_id 501); sleep 1; (($(count_id 501) > n)); }
 candump -L vcan0 > "$work/robot.log" &
 pids+=($!)
 "$bin/jointd" --can vcan0 --node 1 --config "$work/rig.yaml" --save-path "$work/saved.yaml" \
@@ -29,7 +29,7 @@ theta_near 0.5 || fail "joint did not settle at 0.5 rad (last theta $(last_theta
 echo "ok: README lines moved the joint to $(last_theta) rad"
 
 # 2. Telemetry and heartbeats with a sequence counter that counts up.
-(($(count "TELEMETRY_MOTION") > 10)) || fail "too little telemetry"
+(($(count_id 441) > 10)) || fail "too little telemetry"
 seqs=$(decoded | grep "node 1 HEARTBEAT" | sed 's/.*sequence=\([0-9]*\).*/\1/' | tail -5)
 awk 'NR > 1 && $1 != prev + 1 { bad = 1 } { prev = $1 } END { exit bad }' <<< "$seqs" \
   || fail "heartbeat sequence not incrementing: $seqs"
@@ -37,7 +37,7 @@ echo "ok: telemetry and heartbeats (sequence $(tail -1 <<< "$seqs"))"
 
 # 3. Bad frames: wrong length, NaN, out of range, unknown function -> ERROR frames; the
 #    setpoint stays 0.5 rad.
-errors_before=$(count "node 1 ERROR")
+errors_before=$(count_id 541)
 cansend vcan0 081#0000003F
 cansend vcan0 081#0000C07F00000000
 cansend vcan0 081#00409C4600000000

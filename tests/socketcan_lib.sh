@@ -20,8 +20,10 @@ wait_for() {
     sleep 0.1
   done
 }
-decoded() { "$bin/jointctl" decode < "$work/robot.log"; }
-count() { decoded | grep -c "$1" || true; }
+# The polls look at the log's tail (decoding the whole, growing log each time is quadratic and
+# too slow under a sanitizer build in an emulated guest); counts grep the raw ids.
+decoded() { tail -n 400 "$work/robot.log" | "$bin/jointctl" decode; }
+count_id() { grep -c " $1#" "$work/robot.log" || true; }   # e.g. count_id 541: node 1's ERRORs
 last_theta() { decoded | grep "node 1 TELEMETRY_MOTION" | tail -1 | sed 's/.*theta=\([^ ]*\).*/\1/'; }
 theta_near() { awk -v t="$(last_theta)" -v want="$1" 'BEGIN { d = t - want; exit !(t != "" && d < 0.02 && d > -0.02) }'; }
 last_heartbeat() { decoded | grep "node 1 HEARTBEAT" | tail -1; }
