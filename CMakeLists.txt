@@ -32,12 +32,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # code (firmware/biquad.cpp); the board build defines EIGEN_NO_MALLOC itself.
 add_compile_definitions(EIGEN_DONT_VECTORIZE EIGEN_RUNTIME_NO_MALLOC)
 
-# Flags for the portable core (firmware/, hal/), linked PRIVATE so they do not leak into host
-# code: warnings are errors, no exceptions, no RTTI.
-add_library(jtf_core_flags INTERFACE)
-target_compile_options(jtf_core_flags INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion -Werror
-  -fno-exceptions -fno-rtti)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(JtfFlags)  # jtf_core_flags, jtf_host_flags
+
+# Layers, bottom to top (docs/architecture.md; tests/check_layers.sh enforces the includes):
+#   common/  hal/ (interfaces)  firmware/ (the core)  sim/ (physics)  hal/<backend>/
+#   closed_loop/ (core + backend + plant)  tools/
 
 add_subdirectory(firmware)
 add_subdirectory(firmware/can)
@@ -59,7 +59,7 @@ if(JTF_HOST)
   add_subdirectory(sim)
   add_subdirectory(hal/sim)
   add_subdirectory(hal/linux)
-  add_subdirectory(sim/cia402)
+  add_subdirectory(closed_loop)
   add_subdirectory(tools)
   enable_testing()
   add_subdirectory(tests)

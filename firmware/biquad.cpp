@@ -25,6 +25,8 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <Eigen/Eigenvalues>
+
+#include "common/constants.hpp"
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
@@ -36,7 +38,7 @@ using Complex = std::complex<double>;
 using CompanionMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFilterOrder, kMaxFilterOrder>;
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 constexpr double kStabilityMargin = 1e-9;  // a complex pole is stable if Re p < -margin |p|
 constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue solve
 

@@ -10,6 +10,4 @@ function(jtf_fuzz name)
 endfunction()
 
 jtf_fuzz(fuzz_joint_node jtf_can jtf_hal_loopback)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cia402_master.cpp AND TARGET jtf_cia402)
-  jtf_fuzz(fuzz_cia402_master jtf_cia402 jtf_hal_loopback)
-endif()
+jtf_fuzz(fuzz_cia402_master jtf_cia402 jtf_hal_loopback)

@@ -4,13 +4,15 @@
 #include <unsupported/Eigen/KroneckerProduct>
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace jtf::sim {
 
 Disturbance::Disturbance(const DisturbanceConfig& config, double step_s)
     : config_(config), rng_(config.seed) {
   if (config.kind != DisturbanceKind::kRandom) return;
   // Butterworth low-pass w_c^2 / (s^2 + sqrt(2) w_c s + w_c^2), pre-warped Tustin.
-  const double wc = 2.0 * M_PI * config.bandwidth_Hz;
+  const double wc = 2.0 * jtf::kPi * config.bandwidth_Hz;
   const double c = wc / std::tan(wc * step_s / 2.0);
   const double norm = c * c + std::sqrt(2.0) * wc * c + wc * wc;
   b0_ = wc * wc / norm;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
+
 namespace jtf::sim {
 
 Plant::Plant(const PlantConfig& config)
@@ -114,7 +116,7 @@ std::int32_t Plant::sample_adc() { return bridge_.sample_counts(sensor_wrench(),
 
 std::int64_t Plant::encoder_counts() const {
   const double cpr = static_cast<double>(config_.encoder_counts_per_rev);
-  return static_cast<std::int64_t>(std::floor(theta_rotor_rad() / (2.0 * M_PI) * cpr));
+  return static_cast<std::int64_t>(std::floor(theta_rotor_rad() / (2.0 * jtf::kPi) * cpr));
 }
 
 void Plant::set_load_state(double theta_rad, double omega_rad_s) {

@@ -3,13 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/constants.hpp"
 #include "sim/bridge.hpp"
 #include "sim/random.hpp"
 
 namespace jtf::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
 // Triangle 0 -> 1 -> 0 over u in [0, 1]; `rising` tells the branch.
 double triangle(double u, bool& rising) {

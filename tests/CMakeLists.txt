@@ -1,36 +1,61 @@
 include(GoogleTest)
 
-# One executable per area; each test is its own ctest entry.
+# One GoogleTest executable per module, each test its own ctest entry, registered here by name:
+# a renamed or missing file is a configure error, never a suite that silently drops out.
+#   jtf_test(<name> LABEL unit|simulation LINK <libraries>...)
+# Labels: unit (one module, fast: `ctest -L unit` is the quick loop), simulation (the servo
+# core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz.
 function(jtf_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "LINK")
+  if(NOT arg_LABEL MATCHES "^(unit|simulation)$")
+    message(FATAL_ERROR "jtf_test(${name}): LABEL unit or simulation, got '${arg_LABEL}'")
+  endif()
   add_executable(${name} ${name}.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  target_link_libraries(${name} PRIVATE ${arg_LINK} jtf_host_flags GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE JTF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${arg_LABEL})
 endfunction()
 
-jtf_test(test_biquad jtf_firmware)
-jtf_test(test_firmware jtf_firmware)
-jtf_test(test_plant jtf_sim)
-jtf_test(test_rig_config jtf_rig)
-jtf_test(test_servo_sim jtf_hal_sim)
-jtf_test(test_experiments jtf_experiments)
+# firmware/: the servo core on fake devices (tests/firmware_fakes.hpp).
+jtf_test(test_biquad LABEL unit LINK jtf_firmware)
+jtf_test(test_torque_sensor LABEL unit LINK jtf_firmware)
+jtf_test(test_supervisor LABEL unit LINK jtf_firmware)
+jtf_test(test_servo_commands LABEL unit LINK jtf_firmware)
+jtf_test(test_pid LABEL unit LINK jtf_firmware)
+jtf_test(test_config_check LABEL unit LINK jtf_firmware)
+# firmware/can and firmware/cia402 on the in-process bus (tests/cia402_helpers.hpp).
+jtf_test(test_canopen_frames LABEL unit LINK jtf_cia402 jtf_hal_loopback)
+jtf_test(test_sdo_client LABEL unit LINK jtf_cia402 jtf_hal_loopback)
+jtf_test(test_cia402_master LABEL unit LINK jtf_cia402 jtf_hal_loopback)
+jtf_test(test_cia402_state LABEL unit LINK jtf_closed_loop_cia402)
+# sim/ and the rig's YAML.
+jtf_test(test_plant LABEL unit LINK jtf_sim)
+jtf_test(test_rig_config LABEL unit LINK jtf_closed_loop)
+# Host tools.
+jtf_test(test_sensor_tools LABEL unit LINK jtf_sensor)
+jtf_test(test_design_q LABEL unit LINK jtf_design_q)
+# closed_loop/: the core, a backend and the plant.
+jtf_test(test_servo_sim LABEL simulation LINK jtf_closed_loop)
+jtf_test(test_experiments LABEL simulation LINK jtf_closed_loop)
+jtf_test(test_sim_drive LABEL simulation LINK jtf_closed_loop_cia402)
+jtf_test(test_servo_through_drive LABEL simulation LINK jtf_closed_loop_cia402)
+jtf_test(test_can_protocol LABEL simulation LINK jtf_can_sim)
+jtf_test(test_ident LABEL simulation LINK jtf_ident)
+jtf_test(test_autotune LABEL simulation LINK jtf_autotune)
 
 # The command line: exit codes and the JSON keys.
 add_test(NAME cli_rejects_bad_input
-  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DSRC=${CMAKE_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DSRC=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS unit)
 
-# Host tools: each suite is registered once its file exists (tools/<tool>/ defines the library).
-foreach(pair test_sensor_tools:jtf_sensor test_ident:jtf_ident test_design_q:jtf_design_q
-             test_autotune:jtf_autotune test_cia402:jtf_sim_cia402 test_can_protocol:jtf_can_sim)
-  string(REPLACE ":" ";" parts ${pair})
-  list(GET parts 0 name)
-  list(GET parts 1 library)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    jtf_test(${name} ${library})
-    target_compile_definitions(${name} PRIVATE JTF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endif()
-endforeach()
+# The include directions of docs/architecture.md, on the tree and on a tree made to break them.
+add_test(NAME layers_include_directions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh
+         ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_checker_rejects_upward_includes
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_selftest.sh)
+set_tests_properties(layers_include_directions layers_checker_rejects_upward_includes
+  PROPERTIES LABELS unit)
 
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when

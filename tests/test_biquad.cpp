@@ -30,6 +30,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/constants.hpp"
 #include "firmware/biquad.hpp"
 
 namespace jtf {
@@ -38,7 +39,7 @@ namespace {
 using Complex = std::complex<double>;
 using Poly = std::vector<double>;
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

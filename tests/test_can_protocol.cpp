@@ -12,7 +12,7 @@
 #include "firmware/can/protocol.hpp"
 #include "firmware/faults.hpp"
 #include "hal/loopback/loopback_bus.hpp"
-#include "hal/sim/sim_joint.hpp"
+#include "closed_loop/sim_joint.hpp"
 #include "tools/can/can_text.hpp"
 
 namespace {
@@ -44,8 +44,8 @@ struct Rig {
   hal::loopback::LoopbackBus bus;
   hal::loopback::Endpoint* host = bus.attach();
   hal::loopback::Endpoint* joint_port = bus.attach();
-  sim::RigConfig config = sim::default_rig_config();
-  hal::sim::SimJoint joint{config.plant, config.servo};
+  closed_loop::RigConfig config = closed_loop::default_rig_config();
+  closed_loop::SimJoint joint{config.plant, config.servo};
   JointNode node;
 
   Rig() {

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <complex>
 
-#include "sim/experiments.hpp"
-#include "sim/rig_config.hpp"
+#include "closed_loop/experiments.hpp"
+#include "closed_loop/rig_config.hpp"
 
 namespace {
 
+using namespace jtf::closed_loop;
 using namespace jtf::sim;
 using cplx = std::complex<double>;
 

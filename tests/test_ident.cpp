@@ -7,8 +7,9 @@
 #include <random>
 #include <sstream>
 
-#include "sim/experiments.hpp"
-#include "sim/rig_config.hpp"
+#include "closed_loop/experiments.hpp"
+#include "closed_loop/rig_config.hpp"
+#include "common/constants.hpp"
 #include "tools/ident/ident.hpp"
 #include "tools/ident/rational_fit.hpp"
 #include "tools/ident/welch.hpp"
@@ -19,7 +20,7 @@ namespace {
 using namespace jtf::tools;
 using namespace jtf::tools::ident;
 using cplx = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
 const TransferFunction kChapterH{{-5.014, 578.0}, {1.0, 35.59, 604.0}};  // stable reading
 const TransferFunction kChapterG{{-0.002, 0.226}, {1.0, 9.523}};
@@ -142,17 +143,17 @@ TEST(RationalFit, RejectsBadInput) {
 
 // The chapter's rig with the dynamometer's random torque widened to 5 Hz (the default 2 Hz
 // excites too little above H's 3.9 Hz corner) and 200 s per run (0.3 s of computing each).
-jtf::sim::RigConfig rig_with(const std::string& q) {
-  jtf::sim::RigConfig rig = jtf::sim::default_rig_config();
+jtf::closed_loop::RigConfig rig_with(const std::string& q) {
+  jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
   rig.plant.disturbance.bandwidth_Hz = 5.0;
-  rig.servo.q_filter = jtf::sim::parse_q_choice(q);
+  rig.servo.q_filter = jtf::closed_loop::parse_q_choice(q);
   return rig;
 }
 
-RunSeries series(const jtf::sim::ExperimentResult& r, const std::string& name) {
+RunSeries series(const jtf::closed_loop::ExperimentResult& r, const std::string& name) {
   RunSeries s;
   s.name = name;
-  for (const jtf::sim::TraceRow& row : r.trace) {
+  for (const jtf::closed_loop::TraceRow& row : r.trace) {
     s.t.push_back(row.t);
     s.theta_ref.push_back(row.theta_ref);
     s.theta.push_back(row.theta);
@@ -163,7 +164,7 @@ RunSeries series(const jtf::sim::ExperimentResult& r, const std::string& name) {
 
 // The linear servo model without JTF: theta / tau_J = -1 / (J s^2 + b s + H C), C = kp + ki/s +
 // kd s / (tau_v s + 1) (as in tests/test_experiments.cpp).
-cplx model_g(const jtf::sim::RigConfig& rig, double w) {
+cplx model_g(const jtf::closed_loop::RigConfig& rig, double w) {
   const cplx s(0.0, w);
   const auto& pid = rig.servo.pid;
   const cplx H = evaluate(TransferFunction{rig.plant.actuator.num, rig.plant.actuator.den}, s);
@@ -179,17 +180,17 @@ cplx model_g(const jtf::sim::RigConfig& rig, double w) {
 // quartic once the 1 kHz derivative-filter pole is dropped). Computed once per process (ctest
 // runs each TEST in its own process: so few TESTs use it).
 struct SimIdentification {
-  jtf::sim::ExperimentResult run0, run1;
+  jtf::closed_loop::ExperimentResult run0, run1;
   IdentResult result;
 };
 const SimIdentification& sim_identification() {
   static const SimIdentification cached = [] {
-    jtf::sim::ExperimentOptions o;
+    jtf::closed_loop::ExperimentOptions o;
     o.seconds = 200.0;
     o.seed = 1;
-    SimIdentification s{jtf::sim::run_experiment("disturbance", rig_with("off"), o), {}, {}};
+    SimIdentification s{jtf::closed_loop::run_experiment("disturbance", rig_with("off"), o), {}, {}};
     o.seed = 2;
-    s.run1 = jtf::sim::run_experiment("disturbance", rig_with("one"), o);
+    s.run1 = jtf::closed_loop::run_experiment("disturbance", rig_with("one"), o);
     IdentOptions options;
     options.order_g = 4;
     s.result = identify(series(s.run0, "q0"), series(s.run1, "q1"), options);
@@ -233,7 +234,7 @@ TEST(IdentOnSim, HMatchesTheSimsActuator) {
 // N bins), the bias 1 - c (the fit follows it near the band edge) and the same 3 %.
 TEST(IdentOnSim, GMatchesTheLinearServoModel) {
   const IdentResult& r = sim_identification().result;
-  const jtf::sim::RigConfig rig = rig_with("off");
+  const jtf::closed_loop::RigConfig rig = rig_with("off");
   EXPECT_GT(r.fit_g.band_max_rad_s, 30.0);
   EXPECT_TRUE(r.fit_g.converged && r.fit_g.stable);
   constexpr double kModelOmissions = 0.03;
@@ -309,13 +310,13 @@ void expect_input_error(const std::string& q0, const std::string& q1, const std:
 }
 
 TEST(IdentInput, CsvRoundTripGivesTheSameIdentification) {
-  jtf::sim::ExperimentOptions o;
+  jtf::closed_loop::ExperimentOptions o;
   o.seconds = 60.0;
   const std::string p0 = temp_path("round0.csv"), p1 = temp_path("round1.csv");
-  const auto r0 = jtf::sim::run_experiment("disturbance", rig_with("off"), o);
-  const auto r1 = jtf::sim::run_experiment("disturbance", rig_with("one"), o);
-  jtf::sim::write_csv(r0, p0);
-  jtf::sim::write_csv(r1, p1);
+  const auto r0 = jtf::closed_loop::run_experiment("disturbance", rig_with("off"), o);
+  const auto r1 = jtf::closed_loop::run_experiment("disturbance", rig_with("one"), o);
+  jtf::closed_loop::write_csv(r0, p0);
+  jtf::closed_loop::write_csv(r1, p1);
   const IdentResult direct = identify(series(r0, "q0"), series(r1, "q1"), {});
   const IdentResult from_csv =
       identify(run_series_from_csv(read_csv(p0)), run_series_from_csv(read_csv(p1)), {});

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/constants.hpp"
 #include "sim/bridge.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/plant.hpp"
@@ -42,7 +43,7 @@ TEST(Plant, DiskOnTheSensorRingsAtSqrtKOverI) {
     previous = now;
   }
   const double measured_Hz = (crossings - 1) / (last - first);
-  const double theory_Hz = std::sqrt(2.4e5 / 0.24) / (2.0 * M_PI);  // 159.15 Hz
+  const double theory_Hz = std::sqrt(2.4e5 / 0.24) / (2.0 * jtf::kPi);  // 159.15 Hz
   EXPECT_NEAR(measured_Hz, theory_Hz, 0.01 * theory_Hz);
   EXPECT_NEAR(theory_Hz, 159.2, 0.05);
 }

@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <fstream>
 
-#include "sim/rig_config.hpp"
+#include "closed_loop/rig_config.hpp"
 
 namespace {
 
+using namespace jtf::closed_loop;
 using namespace jtf::sim;
 
 RigConfig parse(const std::string& text) { return parse_rig_config(text, default_rig_config()); }

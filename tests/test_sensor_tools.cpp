@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "sim/sensor_rigs.hpp"
 #include "tools/lib/input_error.hpp"
 #include "tools/sensor/sensor_analysis.hpp"
@@ -71,7 +72,7 @@ TEST(Modal, RecoversTorsionAndBendingStiffnessFromTheHammerTest) {
   ASSERT_EQ(modes.size(), 2u);
   EXPECT_EQ(modes[0].axis, "z");
   EXPECT_NEAR(modes[0].stiffness_Nm_per_rad, 2.4e5, 0.03 * 2.4e5);
-  EXPECT_NEAR(modes[0].freq_Hz, std::sqrt(2.4e5 / 0.24) / (2 * M_PI), 0.5);
+  EXPECT_NEAR(modes[0].freq_Hz, std::sqrt(2.4e5 / 0.24) / (2 * jtf::kPi), 0.5);
   EXPECT_EQ(modes[1].axis, "x");
   EXPECT_NEAR(modes[1].stiffness_Nm_per_rad, 4.8e6, 0.03 * 4.8e6);
 }

@@ -4,17 +4,18 @@
 
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "firmware/faults.hpp"
-#include "hal/sim/sim_joint.hpp"
+#include "closed_loop/sim_joint.hpp"
 
 namespace {
 
 using namespace jtf;
-using hal::sim::SimJoint;
+using closed_loop::SimJoint;
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
-sim::RigConfig rig() { return sim::default_rig_config(); }
+closed_loop::RigConfig rig() { return closed_loop::default_rig_config(); }
 
 // The auto-zero makes tau_J read zero with the link hanging still: it removes the bridge offset
 // (15 mV = 0.5 N·m) and the link weight's bending cross-talk (0.6 % of m g d = 3.5 N·m), to

@@ -3,12 +3,12 @@
 add_library(jtf_tools_lib STATIC lib/csv.cpp lib/transfer_function.cpp)
 target_include_directories(jtf_tools_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_tools_lib PUBLIC Eigen3::Eigen)
-target_compile_options(jtf_tools_lib PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jtf_tools_lib PRIVATE jtf_host_flags)
 
 add_executable(jtf jtf/main.cpp jtf/cmd_sim.cpp jtf/svg_plot.cpp)
 target_include_directories(jtf PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(jtf PRIVATE jtf_experiments jtf_tools_lib CLI11::CLI11)
-target_compile_options(jtf PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jtf PRIVATE jtf_closed_loop jtf_tools_lib CLI11::CLI11)
+target_link_libraries(jtf PRIVATE jtf_host_flags)
 
 add_subdirectory(can)
 add_subdirectory(jointctl)
@@ -19,4 +19,4 @@ add_subdirectory(design_q)
 add_subdirectory(autotune)
 
 add_executable(jtf_bench bench/bench_main.cpp)
-target_link_libraries(jtf_bench PRIVATE jtf_hal_sim benchmark::benchmark)
+target_link_libraries(jtf_bench PRIVATE jtf_closed_loop benchmark::benchmark)

@@ -1,4 +1,3 @@
-# The sim backend: the HAL wired to the simulated joint (host only).
-add_library(jtf_hal_sim STATIC sim_joint.cpp)
-target_link_libraries(jtf_hal_sim PUBLIC jtf_firmware jtf_rig jtf_sim)
-target_compile_options(jtf_hal_sim PRIVATE -Wall -Wextra -Werror)
+# The sim backend: the HAL's devices over the simulated plant (host only, header only).
+add_library(jtf_hal_sim INTERFACE)
+target_link_libraries(jtf_hal_sim INTERFACE jtf_hal jtf_sim)

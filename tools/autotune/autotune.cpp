@@ -4,17 +4,18 @@
 #include <complex>
 #include <sstream>
 
-#include "sim/experiments.hpp"
+#include "closed_loop/experiments.hpp"
+#include "common/constants.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {
 
-ident::RunSeries series(const sim::ExperimentResult& r, const char* name) {
+ident::RunSeries series(const closed_loop::ExperimentResult& r, const char* name) {
   ident::RunSeries s;
   s.name = name;
-  for (const sim::TraceRow& row : r.trace) {
+  for (const closed_loop::TraceRow& row : r.trace) {
     s.t.push_back(row.t);
     s.theta_ref.push_back(row.theta_ref);
     s.theta.push_back(row.theta);
@@ -23,8 +24,8 @@ ident::RunSeries series(const sim::ExperimentResult& r, const char* name) {
   return s;
 }
 
-sim::RigConfig with_q_choice(sim::RigConfig rig, const std::string& q) {
-  rig.servo.q_filter = sim::parse_q_choice(q);
+closed_loop::RigConfig with_q_choice(closed_loop::RigConfig rig, const std::string& q) {
+  rig.servo.q_filter = closed_loop::parse_q_choice(q);
   return rig;
 }
 
@@ -33,7 +34,7 @@ sim::RigConfig with_q_choice(sim::RigConfig rig, const std::string& q) {
 // the disturbance has its power against where each Q attenuates.
 double weighted_error(const TransferFunction& g, const TransferFunction& h,
                       const TransferFunction& q, double bandwidth_Hz) {
-  const double wc = 2.0 * M_PI * bandwidth_Hz;
+  const double wc = 2.0 * jtf::kPi * bandwidth_Hz;
   double sum = 0.0;
   for (double w = 0.01; w < 20.0 * wc; w *= 1.01) {
     const std::complex<double> s(0.0, w);
@@ -46,26 +47,26 @@ double weighted_error(const TransferFunction& g, const TransferFunction& h,
 
 }  // namespace
 
-sim::RigConfig with_designed_q(const sim::RigConfig& rig, const TransferFunction& q) {
-  sim::RigConfig out = rig;
+closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig, const TransferFunction& q) {
+  closed_loop::RigConfig out = rig;
   if (!make_continuous_tf(q.num.data(), static_cast<int>(q.num.size()), q.den.data(),
                           static_cast<int>(q.den.size()), out.servo.q_filter))
     throw InputError("designed Q: order above the firmware's 8");
-  sim::check_rig_config(out);
+  closed_loop::check_rig_config(out);
   return out;
 }
 
-AutotuneResult autotune(const sim::RigConfig& rig, const AutotuneOptions& o) {
+AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions& o) {
   AutotuneResult r;
   // 1. The two identification runs on the dynamometer, Q = 0 and Q = 1 (section 7.4).
-  sim::RigConfig ident_rig = rig;
+  closed_loop::RigConfig ident_rig = rig;
   ident_rig.plant.disturbance.bandwidth_Hz = o.ident_bandwidth_Hz;
-  sim::ExperimentOptions run;
+  closed_loop::ExperimentOptions run;
   run.seconds = o.ident_seconds;
   run.seed = 1;
-  const sim::ExperimentResult q0 = run_experiment("disturbance", with_q_choice(ident_rig, "off"), run);
+  const closed_loop::ExperimentResult q0 = run_experiment("disturbance", with_q_choice(ident_rig, "off"), run);
   run.seed = 2;
-  const sim::ExperimentResult q1 = run_experiment("disturbance", with_q_choice(ident_rig, "one"), run);
+  const closed_loop::ExperimentResult q1 = run_experiment("disturbance", with_q_choice(ident_rig, "one"), run);
   r.faults |= q0.faults | q1.faults;
   // 2. H and G.
   ident::IdentOptions io;
@@ -80,10 +81,10 @@ AutotuneResult autotune(const sim::RigConfig& rig, const AutotuneOptions& o) {
   r.spec.rate_Hz = static_cast<double>(rig.servo.rate_Hz);
   r.design = design_q(r.spec);
   // 4. The chapter's disturbance experiment with each Q.
-  sim::ExperimentOptions eval;
+  closed_loop::ExperimentOptions eval;
   eval.seconds = o.eval_seconds;
-  const auto rms = [&](const sim::RigConfig& with) {
-    const sim::ExperimentResult e = run_experiment("disturbance", with, eval);
+  const auto rms = [&](const closed_loop::RigConfig& with) {
+    const closed_loop::ExperimentResult e = run_experiment("disturbance", with, eval);
     r.faults |= e.faults;
     return e.rms_error_rad;
   };
@@ -97,7 +98,7 @@ std::string autotune_json(const AutotuneResult& r) {
   std::ostringstream out;
   out.precision(9);
   const TransferFunction one{{1.0}, {1.0}};
-  const double bandwidth = sim::RigConfig{}.plant.disturbance.bandwidth_Hz;
+  const double bandwidth = closed_loop::RigConfig{}.plant.disturbance.bandwidth_Hz;
   const TransferFunction& g = r.identified.fit_g.tf;
   const TransferFunction& h = r.identified.fit_h.tf;
   const double predicted_q1 = weighted_error(g, h, one, bandwidth);

@@ -4,7 +4,7 @@
 #pragma once
 #include <string>
 
-#include "sim/rig_config.hpp"
+#include "closed_loop/rig_config.hpp"
 #include "tools/design_q/design_q.hpp"
 #include "tools/ident/ident.hpp"
 
@@ -25,13 +25,13 @@ struct AutotuneResult {
   std::uint16_t faults = 0;  // OR over every run
 };
 
-AutotuneResult autotune(const sim::RigConfig& rig, const AutotuneOptions& options);
+AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions& options);
 
 // One JSON object: identified H and G, gamma, the weighted norms of Q = 0, Q = 1 and the
 // designed Q, the RMS errors, whether the designed Q beats Q = 1 and why.
 std::string autotune_json(const AutotuneResult& result);
 
 // rig with the designed Q loaded (what jointd / the firmware would run).
-sim::RigConfig with_designed_q(const sim::RigConfig& rig, const TransferFunction& q);
+closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig, const TransferFunction& q);
 
 }  // namespace jtf::tools

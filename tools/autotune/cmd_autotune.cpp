@@ -38,8 +38,8 @@ void add_autotune_command(CLI::App& app, Action& action) {
         std::cout << can_autotune_json(r) << std::endl;
         return 0;
       }
-      sim::RigConfig rig = sim::default_rig_config();
-      if (!o->config_path.empty()) rig = sim::load_rig_config(o->config_path, rig);
+      closed_loop::RigConfig rig = closed_loop::default_rig_config();
+      if (!o->config_path.empty()) rig = closed_loop::load_rig_config(o->config_path, rig);
       const AutotuneResult r = autotune(rig, o->autotune);
       if (!o->out_path.empty()) write_q_file(o->out_path, q_yaml(r.spec, r.design));
       std::cout << autotune_json(r) << std::endl;

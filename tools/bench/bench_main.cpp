@@ -3,16 +3,16 @@
 
 #include <memory>
 
-#include "hal/sim/sim_joint.hpp"
-#include "sim/rig_config.hpp"
+#include "closed_loop/sim_joint.hpp"
+#include "closed_loop/rig_config.hpp"
 
 namespace {
 
-using jtf::hal::sim::SimJoint;
+using jtf::closed_loop::SimJoint;
 
 // A joint in position mode under the default config (Q = 1, 10 kHz).
 std::unique_ptr<SimJoint> make_running_joint() {
-  const jtf::sim::RigConfig rig = jtf::sim::default_rig_config();
+  const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
   auto joint = std::make_unique<SimJoint>(rig.plant, rig.servo);
   joint->run_autozero();
   jtf::servo_set_mode(joint->servo, jtf::Mode::kPosition);

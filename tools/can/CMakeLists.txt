@@ -2,8 +2,8 @@
 add_library(jtf_can_tools STATIC can_text.cpp)
 target_link_libraries(jtf_can_tools PUBLIC jtf_can)
 target_include_directories(jtf_can_tools PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(jtf_can_tools PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jtf_can_tools PRIVATE jtf_host_flags)
 
 # What the protocol tests link: the node, the in-process bus, the sim joint, the text forms.
 add_library(jtf_can_sim INTERFACE)
-target_link_libraries(jtf_can_sim INTERFACE jtf_can_tools jtf_hal_loopback jtf_hal_sim)
+target_link_libraries(jtf_can_sim INTERFACE jtf_can_tools jtf_hal_loopback jtf_closed_loop)

@@ -9,7 +9,7 @@ find_package(SLICOT REQUIRED)
 add_library(jtf_slicot STATIC slicot/slicot.cpp)
 target_include_directories(jtf_slicot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_slicot PUBLIC Eigen3::Eigen PRIVATE SLICOT::SLICOT)
-target_compile_options(jtf_slicot PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jtf_slicot PRIVATE jtf_host_flags)
 
 add_library(jtf_design_q STATIC
   design_q.cpp
@@ -22,7 +22,7 @@ target_include_directories(jtf_design_q PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_design_q
   PUBLIC jtf_tools_lib jtf_firmware Eigen3::Eigen yaml-cpp
   PRIVATE jtf_slicot)
-target_compile_options(jtf_design_q PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jtf_design_q PRIVATE jtf_host_flags)
 
 target_sources(jtf PRIVATE cmd_design_q.cpp)
 target_link_libraries(jtf PRIVATE jtf_design_q)

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/constants.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
 
@@ -41,7 +42,7 @@ QDesign design_q(const DesignSpec& spec, const HinfOptions& options) {
   for (double w : spec.freqs_rad_s)
     d.chi.push_back({w, dB(chi(spec.h, d.q, w)), 0.0, dB(chi(spec.h, {{1.0}, {1.0}}, w))});
   d.sos = tustin(d.q, spec.rate_Hz);
-  const double nyquist_rad_s = std::numbers::pi * spec.rate_Hz;
+  const double nyquist_rad_s = jtf::kPi * spec.rate_Hz;
   for (double w : spec.freqs_rad_s) {
     if (w >= nyquist_rad_s / 10.0) continue;
     const std::complex<double> continuous = evaluate(d.q, {0.0, w});

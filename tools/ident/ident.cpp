@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/constants.hpp"
 #include "tools/ident/rational_fit.hpp"
 #include "tools/ident/welch.hpp"
 #include "tools/lib/input_error.hpp"
@@ -13,7 +14,7 @@ namespace {
 
 using cplx = std::complex<double>;
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 constexpr std::size_t kMinSegments = 4;         // coherence of unrelated signals averages 1 / K
 constexpr std::size_t kAutoMinSegments = 8;     // the automatic segment keeps at least this many
 constexpr std::size_t kAutoMaxSamples = 16384;  // ... and at most this long (2^14)

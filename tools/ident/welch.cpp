@@ -4,12 +4,13 @@
 #include <string>
 #include <unsupported/Eigen/FFT>
 
+#include "common/constants.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools::ident {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
 // Removes the mean or the least-squares line from one segment, in place.
 void detrend_segment(std::vector<double>& v, Detrend detrend) {

@@ -1,4 +1,4 @@
-add_executable(jointd main.cpp drive.cpp)
+add_executable(jointd main.cpp)
 target_include_directories(jointd PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(jointd PRIVATE jtf_can jtf_hal_sim jtf_hal_linux jtf_sim_cia402 CLI11::CLI11)
-target_compile_options(jointd PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(jointd PRIVATE jtf_can jtf_closed_loop_linux CLI11::CLI11)
+target_link_libraries(jointd PRIVATE jtf_host_flags)

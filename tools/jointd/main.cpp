@@ -13,9 +13,9 @@
 #include "firmware/can/joint_node.hpp"
 #include "hal/linux/loop_runner.hpp"
 #include "hal/linux/socketcan.hpp"
-#include "hal/sim/sim_joint.hpp"
-#include "sim/rig_config.hpp"
-#include "tools/jointd/drive.hpp"
+#include "closed_loop/sim_joint.hpp"
+#include "closed_loop/rig_config.hpp"
+#include "closed_loop/linux/drive.hpp"
 
 namespace {
 
@@ -70,14 +70,14 @@ int main(int argc, char** argv) {
   }
   if (jitter_seconds > 0.0) seconds = jitter_seconds;
 
-  jtf::sim::RigConfig rig = jtf::sim::default_rig_config();
-  std::unique_ptr<jtf::hal::sim::SimJoint> joint;
-  std::unique_ptr<jtf::tools::Drive> drive;
+  jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
+  std::unique_ptr<jtf::closed_loop::SimJoint> joint;
+  std::unique_ptr<jtf::closed_loop::Drive> drive;
   std::string error;
   try {
-    if (!config_path.empty()) rig = jtf::sim::load_rig_config(config_path, rig);
-    joint = std::make_unique<jtf::hal::sim::SimJoint>(rig.plant, rig.servo);
-    drive = jtf::tools::make_drive(drive_spec, *joint, error);
+    if (!config_path.empty()) rig = jtf::closed_loop::load_rig_config(config_path, rig);
+    joint = std::make_unique<jtf::closed_loop::SimJoint>(rig.plant, rig.servo);
+    drive = jtf::closed_loop::make_drive(drive_spec, *joint, error);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -7,8 +7,8 @@
 #include <memory>
 #include <sstream>
 
-#include "sim/experiments.hpp"
-#include "sim/rig_config.hpp"
+#include "closed_loop/experiments.hpp"
+#include "closed_loop/rig_config.hpp"
 #include "sim/sensor_rigs.hpp"
 #include "tools/lib/csv.hpp"
 #include "tools/jtf/commands.hpp"
@@ -17,6 +17,7 @@
 namespace jtf::tools {
 namespace {
 
+using namespace jtf::closed_loop;
 using namespace jtf::sim;
 
 std::vector<double> parse_freqs(const std::string& text) {

@@ -5,6 +5,7 @@
 #include <complex>
 #include <unsupported/Eigen/FFT>
 
+#include "common/constants.hpp"
 #include "sim/plant_config.hpp"
 #include "sim/random.hpp"
 #include "tools/lib/input_error.hpp"
@@ -12,7 +13,7 @@
 namespace jtf::tools {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());

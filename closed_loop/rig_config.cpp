@@ -1,4 +1,4 @@
-#include "sim/rig_config.hpp"
+#include "closed_loop/rig_config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,8 +11,16 @@
 
 #include "firmware/config_check.hpp"
 
-namespace jtf::sim {
+namespace jtf::closed_loop {
 namespace {
+
+using sim::ActuatorConfig;
+using sim::DisturbanceConfig;
+using sim::DisturbanceKind;
+using sim::LoadConfig;
+using sim::PlantConfig;
+using sim::RotorConfig;
+using sim::SensorConfig;
 
 [[noreturn]] void fail(const std::string& key, const std::string& why) {
   throw ConfigError(key + ": " + why);
@@ -381,4 +389,4 @@ ContinuousTf parse_q_choice(const std::string& choice) {
   return tf;
 }
 
-}  // namespace jtf::sim
+}  // namespace jtf::closed_loop

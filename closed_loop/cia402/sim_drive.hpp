@@ -21,10 +21,10 @@
 
 #include "firmware/cia402/canopen_frames.hpp"
 #include "hal/can.hpp"
-#include "sim/cia402/drive_power.hpp"
+#include "closed_loop/cia402/drive_power.hpp"
 #include "sim/plant.hpp"
 
-namespace jtf::sim::cia402 {
+namespace jtf::closed_loop::cia402 {
 
 struct SimDriveConfig {
   std::uint8_t node_id = 1;
@@ -44,7 +44,7 @@ inline constexpr std::uint16_t kEmcyCommunication = 0x8100;     // communication
 
 class SimCia402Drive {
  public:
-  SimCia402Drive(hal::CanBus& bus, Plant& plant, const SimDriveConfig& config);
+  SimCia402Drive(hal::CanBus& bus, sim::Plant& plant, const SimDriveConfig& config);
   SimCia402Drive(const SimCia402Drive&) = delete;
   SimCia402Drive& operator=(const SimCia402Drive&) = delete;
 
@@ -76,7 +76,7 @@ class SimCia402Drive {
   void send(const hal::CanFrame& frame) { (void)bus_.send(frame); }
 
   hal::CanBus& bus_;
-  Plant& plant_;
+  sim::Plant& plant_;
   SimDriveConfig config_;
   DrivePowerMachine power_;
 
@@ -94,4 +94,4 @@ class SimCia402Drive {
   std::uint32_t boot_ups_ = 0;
 };
 
-}  // namespace jtf::sim::cia402
+}  // namespace jtf::closed_loop::cia402

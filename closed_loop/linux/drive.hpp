@@ -4,9 +4,9 @@
 #include <memory>
 #include <string>
 
-#include "hal/sim/sim_joint.hpp"
+#include "closed_loop/sim_joint.hpp"
 
-namespace jtf::tools {
+namespace jtf::closed_loop {
 
 class Drive {
  public:
@@ -15,7 +15,7 @@ class Drive {
 };
 
 // nullptr and `error` for an unknown spec or a bus that cannot be opened.
-std::unique_ptr<Drive> make_drive(const std::string& spec, hal::sim::SimJoint& joint,
+std::unique_ptr<Drive> make_drive(const std::string& spec, closed_loop::SimJoint& joint,
                                   std::string& error);
 
-}  // namespace jtf::tools
+}  // namespace jtf::closed_loop

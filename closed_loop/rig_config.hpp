@@ -9,14 +9,14 @@
 #include "firmware/config.hpp"
 #include "sim/plant_config.hpp"
 
-namespace jtf::sim {
+namespace jtf::closed_loop {
 
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 struct RigConfig {
-  PlantConfig plant;
+  sim::PlantConfig plant;
   ServoConfig servo;
   // The dynamometer rig (disturbance and sensitivity experiments) replaces the load by the
   // hydraulic motor's coupling: this inertia, no gravity.
@@ -36,4 +36,4 @@ ContinuousTf parse_q_choice(const std::string& choice);
 // Final checks of a merged config (plant and servo); throws ConfigError naming the key.
 void check_rig_config(const RigConfig& config);
 
-}  // namespace jtf::sim
+}  // namespace jtf::closed_loop

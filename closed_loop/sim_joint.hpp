@@ -5,13 +5,13 @@
 #include "firmware/servo.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "sim/plant.hpp"
-#include "sim/rig_config.hpp"
+#include "closed_loop/rig_config.hpp"
 
-namespace jtf::hal::sim {
+namespace jtf::closed_loop {
 
 class SimJoint {
  public:
-  // Throws jtf::sim::ConfigError when the servo rejects the configuration.
+  // Throws jtf::closed_loop::ConfigError when the servo rejects the configuration.
   SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig& servo_config);
   SimJoint(const SimJoint&) = delete;  // the devices hold references to the plant
   SimJoint& operator=(const SimJoint&) = delete;
@@ -22,11 +22,11 @@ class SimJoint {
   double time_s() const { return plant.time_s(); }
 
   jtf::sim::Plant plant;
-  SimBridgeAdc bridge_adc;
-  SimEncoder encoder;
-  SimMotor motor;
-  ServoHal hal;
+  hal::sim::SimBridgeAdc bridge_adc;
+  hal::sim::SimEncoder encoder;
+  hal::sim::SimMotor motor;
+  hal::ServoHal hal;
   Servo servo;
 };
 
-}  // namespace jtf::hal::sim
+}  // namespace jtf::closed_loop

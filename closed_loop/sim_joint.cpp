@@ -1,8 +1,8 @@
-#include "hal/sim/sim_joint.hpp"
+#include "closed_loop/sim_joint.hpp"
 
 #include <string>
 
-namespace jtf::hal::sim {
+namespace jtf::closed_loop {
 
 SimJoint::SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig& servo_config)
     : plant(plant_config),
@@ -12,7 +12,7 @@ SimJoint::SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig&
       hal{bridge_adc, encoder, motor} {
   const ConfigStatus status = servo_init(servo, servo_config);
   if (!status.ok)
-    throw jtf::sim::ConfigError(std::string(status.key) + ": " + status.message);
+    throw jtf::closed_loop::ConfigError(std::string(status.key) + ": " + status.message);
 }
 
 void SimJoint::tick() {
@@ -26,4 +26,4 @@ void SimJoint::run_autozero() {
     tick();
 }
 
-}  // namespace jtf::hal::sim
+}  // namespace jtf::closed_loop

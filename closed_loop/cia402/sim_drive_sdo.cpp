@@ -1,9 +1,9 @@
 // The simulated drive's SDO server: expedited upload and download of its few objects.
-#include "sim/cia402/sim_drive.hpp"
+#include "closed_loop/cia402/sim_drive.hpp"
 
 #include <cmath>
 
-namespace jtf::sim::cia402 {
+namespace jtf::closed_loop::cia402 {
 
 using namespace jtf::canopen;
 
@@ -69,4 +69,4 @@ void SimCia402Drive::serve_sdo(const SdoMessage& m) {
   send(sdo_download_response(node, m.index, 0));
 }
 
-}  // namespace jtf::sim::cia402
+}  // namespace jtf::closed_loop::cia402

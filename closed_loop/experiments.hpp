@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/rig_config.hpp"
+#include "closed_loop/rig_config.hpp"
 
-namespace jtf::sim {
+namespace jtf::closed_loop {
 
 struct ExperimentOptions {
   double seconds = 0.0;                    // 0: the experiment's default duration
@@ -48,4 +48,4 @@ ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
 std::string to_json(const ExperimentResult& result);
 void write_csv(const ExperimentResult& result, const std::string& path);
 
-}  // namespace jtf::sim
+}  // namespace jtf::closed_loop

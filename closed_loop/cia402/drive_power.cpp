@@ -1,6 +1,6 @@
-#include "sim/cia402/drive_power.hpp"
+#include "closed_loop/cia402/drive_power.hpp"
 
-namespace jtf::sim::cia402 {
+namespace jtf::closed_loop::cia402 {
 namespace {
 
 enum class Command { kDisableVoltage, kQuickStop, kShutdown, kSwitchOn, kEnableOperation };
@@ -96,4 +96,4 @@ std::uint16_t DrivePowerMachine::statusword() const {
   return 0x0200;
 }
 
-}  // namespace jtf::sim::cia402
+}  // namespace jtf::closed_loop::cia402

@@ -1,24 +1,24 @@
-#include "tools/jointd/drive.hpp"
+#include "closed_loop/linux/drive.hpp"
 
 #include "firmware/cia402/cia402_master.hpp"
 #include "hal/linux/socketcan.hpp"
-#include "sim/cia402/sim_drive.hpp"
+#include "closed_loop/cia402/sim_drive.hpp"
 
-namespace jtf::tools {
+namespace jtf::closed_loop {
 namespace {
 
-double period_s(const hal::sim::SimJoint& joint) {
+double period_s(const SimJoint& joint) {
   return 1.0 / static_cast<double>(joint.servo.config.rate_Hz);
 }
 
 // --drive sim: the sim HAL moves the plant directly.
 class SimDrive final : public Drive {
  public:
-  explicit SimDrive(hal::sim::SimJoint& joint) : joint_(joint) {}
+  explicit SimDrive(SimJoint& joint) : joint_(joint) {}
   void tick() override { joint_.tick(); }
 
  private:
-  hal::sim::SimJoint& joint_;
+  SimJoint& joint_;
 };
 
 // --drive canopen:IFACE: the servo's motor and encoder are the CiA 402 master on IFACE; the
@@ -26,9 +26,9 @@ class SimDrive final : public Drive {
 // so every frame between them crosses the kernel's SocketCAN.
 class CanopenDrive final : public Drive {
  public:
-  explicit CanopenDrive(hal::sim::SimJoint& joint)
+  explicit CanopenDrive(SimJoint& joint)
       : joint_(joint),
-        master_(master_bus_, cia402::MasterConfig{}),
+        master_(master_bus_, jtf::cia402::MasterConfig{}),
         drive_(drive_bus_, joint.plant, drive_config(joint)),
         hal_{joint.bridge_adc, master_, master_} {}
 
@@ -51,22 +51,22 @@ class CanopenDrive final : public Drive {
   }
 
  private:
-  static sim::cia402::SimDriveConfig drive_config(const hal::sim::SimJoint& joint) {
-    sim::cia402::SimDriveConfig c;
+  static cia402::SimDriveConfig drive_config(const SimJoint& joint) {
+    cia402::SimDriveConfig c;
     c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
     return c;
   }
 
-  hal::sim::SimJoint& joint_;
+  SimJoint& joint_;
   hal::linux_can::SocketCan master_bus_, drive_bus_;
-  cia402::Cia402Master master_;
-  sim::cia402::SimCia402Drive drive_;
+  jtf::cia402::Cia402Master master_;
+  cia402::SimCia402Drive drive_;
   hal::ServoHal hal_;
 };
 
 }  // namespace
 
-std::unique_ptr<Drive> make_drive(const std::string& spec, hal::sim::SimJoint& joint,
+std::unique_ptr<Drive> make_drive(const std::string& spec, SimJoint& joint,
                                   std::string& error) {
   if (spec == "sim") return std::make_unique<SimDrive>(joint);
   const std::string prefix = "canopen:";
@@ -79,4 +79,4 @@ std::unique_ptr<Drive> make_drive(const std::string& spec, hal::sim::SimJoint& j
   return nullptr;
 }
 
-}  // namespace jtf::tools
+}  // namespace jtf::closed_loop

@@ -1,10 +1,10 @@
-#include "sim/cia402/sim_drive.hpp"
+#include "closed_loop/cia402/sim_drive.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace jtf::sim::cia402 {
+namespace jtf::closed_loop::cia402 {
 namespace {
 
 using namespace jtf::canopen;
@@ -22,7 +22,7 @@ std::int32_t saturate_i32(double v) {
 
 }  // namespace
 
-SimCia402Drive::SimCia402Drive(hal::CanBus& bus, Plant& plant, const SimDriveConfig& config)
+SimCia402Drive::SimCia402Drive(hal::CanBus& bus, sim::Plant& plant, const SimDriveConfig& config)
     : bus_(bus), plant_(plant), config_(config) {
   reset_application();
 }
@@ -156,4 +156,4 @@ void SimCia402Drive::tick(double dt_s) {
   }
 }
 
-}  // namespace jtf::sim::cia402
+}  // namespace jtf::closed_loop::cia402

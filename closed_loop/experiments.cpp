@@ -1,4 +1,4 @@
-#include "sim/experiments.hpp"
+#include "closed_loop/experiments.hpp"
 
 #include <cmath>
 #include <complex>
@@ -6,14 +6,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "hal/sim/sim_joint.hpp"
+#include "closed_loop/sim_joint.hpp"
+#include "common/constants.hpp"
 
-namespace jtf::sim {
+namespace jtf::closed_loop {
 namespace {
 
-using hal::sim::SimJoint;
+using closed_loop::SimJoint;
 
-constexpr double kPi = 3.14159265358979323846;
+using jtf::kPi;
 
 // Running RMS / max of the tracking error and RMS of tau_J over the scored window.
 struct Score {
@@ -46,8 +47,8 @@ struct Recorder {
 };
 
 // The dynamometer rig: the load is the hydraulic motor's coupling, no gravity, no payload.
-PlantConfig dynamometer_plant(const RigConfig& rig) {
-  PlantConfig p = rig.plant;
+sim::PlantConfig dynamometer_plant(const RigConfig& rig) {
+  sim::PlantConfig p = rig.plant;
   p.load.inertia_kgm2 = rig.dynamometer_inertia_kgm2;
   p.load.mass_kg = 0.0;
   return p;
@@ -71,7 +72,7 @@ double autozero_seconds(const ServoConfig& servo) {
 
 // One simulated run: the joint, its trace and its faults.
 struct Run {
-  Run(const RigConfig& rig_config, const PlantConfig& plant, ExperimentResult& result_out)
+  Run(const RigConfig& rig_config, const sim::PlantConfig& plant, ExperimentResult& result_out)
       : rig(rig_config), joint(plant, rig_config.servo), result(result_out),
         recorder(rig_config.servo.rate_Hz) {
     start(joint);
@@ -114,8 +115,8 @@ struct Run {
 
 ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
-  PlantConfig plant = dynamometer_plant(rig);
-  plant.disturbance.kind = DisturbanceKind::kRandom;
+  sim::PlantConfig plant = dynamometer_plant(rig);
+  plant.disturbance.kind = sim::DisturbanceKind::kRandom;
   if (o.seed) plant.disturbance.seed = *o.seed;
   plant.disturbance.start_s = autozero_seconds(rig.servo);  // the dynamometer starts after it
   Run run(rig, plant, r);
@@ -130,8 +131,8 @@ ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& 
 
 ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
-  PlantConfig plant = rig.plant;
-  plant.disturbance.kind = DisturbanceKind::kNone;
+  sim::PlantConfig plant = rig.plant;
+  plant.disturbance.kind = sim::DisturbanceKind::kNone;
   Run run(rig, plant, r);
   // Approach the trajectory's start, pi/4, by a quintic over 2 s and hold 1 s (not scored).
   const double amplitude = kPi / 4.0, t_move = 2.0, t_hold = 1.0;
@@ -162,8 +163,8 @@ ExperimentResult run_sensitivity(const RigConfig& rig, const ExperimentOptions& 
   const auto hold = [](double) { return Reference{0.0, 0.0, 0.0}; };
   for (double w : o.freqs_rad_s) {
     if (!(std::isfinite(w) && w > 0.0)) throw ConfigError("--freqs: each must be > 0 rad/s");
-    PlantConfig plant = dynamometer_plant(rig);
-    plant.disturbance.kind = DisturbanceKind::kSine;
+    sim::PlantConfig plant = dynamometer_plant(rig);
+    plant.disturbance.kind = sim::DisturbanceKind::kSine;
     plant.disturbance.frequency_rad_s = w;
     plant.disturbance.start_s = autozero_seconds(rig.servo);
     Run run(rig, plant, r);
@@ -231,4 +232,4 @@ void write_csv(const ExperimentResult& r, const std::string& path) {
         << row.tau_motor_cmd << ',' << row.tau_disturbance << '\n';
 }
 
-}  // namespace jtf::sim
+}  // namespace jtf::closed_loop

@@ -1,0 +1,25 @@
+# What closes a loop (host only): the servo core + a HAL backend + the simulated plant.
+#   jtf_closed_loop         the YAML rig (plant + servo), SimJoint, the chapter's experiments
+#   jtf_closed_loop_cia402  the simulated CiA 402 drive on a CAN bus, acting on the plant
+#   jtf_closed_loop_linux   jointd's wiring: the sim HAL or the CiA 402 master over SocketCAN
+add_library(jtf_closed_loop STATIC rig_config.cpp sim_joint.cpp experiments.cpp)
+target_include_directories(jtf_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf_closed_loop PUBLIC jtf_firmware jtf_hal_sim jtf_sim yaml-cpp
+                      PRIVATE jtf_host_flags)
+
+add_library(jtf_closed_loop_cia402 STATIC
+  cia402/drive_power.cpp
+  cia402/sim_drive.cpp
+  cia402/sim_drive_sdo.cpp)
+target_link_libraries(jtf_closed_loop_cia402 PUBLIC jtf_cia402 jtf_closed_loop jtf_hal_loopback
+                      PRIVATE jtf_host_flags)
+# The core is built without RTTI, so UBSan's vptr check (it reads the dynamic type's typeinfo)
+# cannot check calls on the core's polymorphic classes (loopback::Endpoint, Cia402Master):
+# the link fails on the missing typeinfo. Off for this library and what links it (the test).
+if(JTF_SANITIZE)
+  target_compile_options(jtf_closed_loop_cia402 PUBLIC -fno-sanitize=vptr)
+endif()
+
+add_library(jtf_closed_loop_linux STATIC linux/drive.cpp)
+target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_hal_linux
+                      PRIVATE jtf_host_flags)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The include directions of docs/architecture.md, checked on every project #include "..." line.
+# Each layer may include only the layers below it; a violation prints file:line and the rule.
+#   tests/check_layers.sh [SOURCE_ROOT]      exit 0 clean, 1 on any violation
+set -euo pipefail
+root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
+cd "$root"
+
+# What a file under each directory may include, as extended regexes of the included path.
+# The first matching directory wins (most specific first).
+interfaces='hal/[a-z_]+\.hpp'            # hal/ interfaces: the top-level headers only
+rules=(
+  "common/|common/"
+  "hal/sim/|common/|${interfaces}|hal/sim/|sim/"            # backend: interfaces + the plant
+  "hal/[a-z0-9_]+/|common/|${interfaces}|hal/BACKEND/"     # backend: interfaces + itself
+  "hal/|common/|${interfaces}"                              # the interfaces
+  "firmware/|common/|${interfaces}|firmware/"               # the core
+  "sim/|common/|sim/"                                       # physics only
+  "closed_loop/|common/|hal/|firmware/|sim/|closed_loop/"   # core + backend + plant
+  "tools/|common/|hal/|firmware/|sim/|closed_loop/|tools/"  # host tools, above all
+  "tests/|.*"
+  "fuzz/|.*"
+)
+
+status=0
+checked=0
+while IFS= read -r file; do
+  rule=""
+  for r in "${rules[@]}"; do
+    dir=${r%%|*}
+    if [[ $file =~ ^${dir} ]]; then rule=$r; break; fi
+  done
+  if [[ -z $rule ]]; then
+    echo "$file: not in any layer of tests/check_layers.sh" >&2
+    status=1
+    continue
+  fi
+  allowed=${rule#*|}
+  if [[ $file =~ ^hal/([a-z0-9_]+)/ ]]; then allowed=${allowed//BACKEND/${BASH_REMATCH[1]}}; fi
+  pattern="^(${allowed})"
+  while IFS=: read -r line include; do
+    checked=$((checked + 1))
+    if ! [[ $include =~ $pattern ]]; then
+      echo "$file:$line: includes \"$include\"; a file under ${rule%%|*} may include only ${allowed//|/, }" >&2
+      status=1
+    fi
+  done < <(grep -n -o -E '^#include "[^"]+"' "$file" | sed -E 's/^([0-9]+):#include "(.*)"$/\1:\2/' || true)
+done < <(git ls-files --cached --others --exclude-standard -- '*.hpp' '*.cpp' '*.h' 2>/dev/null ||
+           find . -path ./build -prune -o -name '*.[ch]pp' -print | sed 's#^\./##')
+
+echo "check_layers: $checked includes checked"
+exit $status

@@ -1,0 +1,75 @@
+// firmware/pid: anti-windup, derivative on measurement, bumpless mode changes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "tests/firmware_fakes.hpp"
+
+namespace {
+
+using namespace jtf;
+using namespace jtf::test;
+
+TEST(Pid, ClampingAntiWindupStopsTheIntegralAtSaturation) {
+  PidConfig c;
+  c.kp = 10.0f;
+  c.ki = 100.0f;
+  c.kd = 0.0f;
+  c.output_limit_Nm = 5.0f;
+  c.integrator_limit_Nm = 1000.0f;
+  PidState s;
+  const PidInput far{1.0f, 0.0f, 0.0f, 0.0f, 0.0f};  // kp e = 10 > 5: saturated from the start
+  for (int i = 0; i < 1000; ++i) EXPECT_FLOAT_EQ(pid_step(c, 1e-3f, s, far), 5.0f);
+  EXPECT_FLOAT_EQ(s.integral_Nm, 0.0f);
+  // Back at the setpoint the output leaves saturation at once (no wound-up integral).
+  const PidInput there{0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  EXPECT_FLOAT_EQ(pid_step(c, 1e-3f, s, there), 0.0f);
+}
+
+TEST(Pid, BackCalculationBleedsTheIntegralToTheSaturationBoundary) {
+  PidConfig c;
+  c.kp = 2.0f;
+  c.ki = 10.0f;
+  c.kd = 0.0f;
+  c.output_limit_Nm = 5.0f;
+  c.integrator_limit_Nm = 1000.0f;
+  c.anti_windup = AntiWindup::kBackCalculation;
+  c.back_calculation_gain_per_s = 50.0f;
+  PidState s;
+  const PidInput far{1.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  for (int i = 0; i < 20000; ++i) pid_step(c, 1e-3f, s, far);
+  // Equilibrium of I' = ki e + kb (u - (kp e + I)) with u = 5: I = 5 - kp e + ki e / kb.
+  EXPECT_NEAR(s.integral_Nm, 5.0f - 2.0f + 10.0f / 50.0f, 1e-3f);
+}
+
+TEST(Pid, DerivativeActsOnMeasurementNotOnSetpointSteps) {
+  PidConfig c;
+  c.kp = 0.0f;
+  c.ki = 0.0f;
+  c.kd = 3.0f;
+  PidState s;
+  // A setpoint step with no motion gives no derivative kick; measured velocity is damped.
+  EXPECT_FLOAT_EQ(pid_step(c, 1e-3f, s, {1.0f, 0.0f, 0.0f, 0.0f, 0.0f}), 0.0f);
+  EXPECT_FLOAT_EQ(pid_step(c, 1e-3f, s, {1.0f, 0.0f, 0.0f, 0.0f, 2.0f}), -6.0f);
+  EXPECT_FLOAT_EQ(pid_step(c, 1e-3f, s, {1.0f, 2.0f, 0.5f, 0.0f, 2.0f}), 0.5f);
+}
+
+TEST(Pid, ModeChangeIsBumpless) {
+  Rig rig;
+  rig.zero();
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
+  servo_set_torque(rig.servo, 15.0f);
+  rig.adc.counts = 240;  // tau_J = 5 N·m, Q = 1: tau_Md = 20 N·m
+  rig.tick(300);
+  const float before = rig.motor.last;
+  ASSERT_NEAR(before, 20.0f, 1e-3f);
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kPosition), CommandResult::kOk);
+  rig.tick();
+  EXPECT_NEAR(rig.motor.last, before, 1e-3f);
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
+  rig.tick();
+  EXPECT_NEAR(rig.motor.last, before, 1e-2f);
+}
+
+}  // namespace

@@ -1,0 +1,106 @@
+// The servo core closed through the CiA 402 master and the simulated drive.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "closed_loop/cia402/drive_power.hpp"
+#include "closed_loop/cia402/sim_drive.hpp"
+#include "closed_loop/rig_config.hpp"
+#include "common/constants.hpp"
+#include "firmware/servo.hpp"
+#include "hal/sim/sim_hal.hpp"
+#include "sim/plant.hpp"
+#include "tests/sim_drive_bench.hpp"
+
+namespace {
+
+using namespace jtf;
+using namespace jtf::test;
+
+// The servo core (10 kHz, default PID kp 45, ki 10, kd 4, Q = 1) drives the joint twice in
+// lockstep: through the master and the simulated drive (encoder = the drive's position actual,
+// motor = the RPDO's target torque; bridge ADC = the sim's), and directly (hal/sim devices on a
+// second, identical plant). The 7.2 kg link is ramped to 0.2 rad in 1 s, with the velocity and
+// the rotor's bearing friction (8 N·m s/rad, 0.1 N·m Coulomb) as feedforward, then held.
+//
+// Tolerances. The JTF loop (Q = 1) leaves (1 - H(0)) = 0.043 of the gravity torque
+// m g l sin(0.2) = 3.51 N·m to the PID; the integrator takes it over (0.16 N·m), so the error
+// is at most the P-only error 0.043 * 3.51 / (H(0) kp) = 3.5 mrad and decays with the slowest
+// closed-loop pole s = -H(0) ki / (H(0) kp + (1 - H(0)) m g l cos(0.2)) = -0.22 /s: after 4 s of
+// hold, 3.5 e^(-0.88) = 1.45 mrad. The drive adds the per-mille quantisation of the torque
+// (50 N·m rated: 0.05 N·m steps, at most 0.025 N·m off, 0.58 mrad through H(0) kp) and two
+// ticks (0.2 ms) of encoder delay, negligible against the loop's ~7 rad/s. So over the last
+// second (4..5 s of hold) the link is within 1.45 + 0.58 = 2.0 mrad of 0.2 rad, and throughout
+// the run the drive path stays within the quantisation's 0.6 mrad of the direct path.
+struct DirectJoint {
+  sim::Plant plant{closed_loop::default_rig_config().plant};
+  hal::sim::SimBridgeAdc adc{plant};
+  hal::sim::SimEncoder encoder{plant};
+  hal::sim::SimMotor motor{plant};
+  hal::ServoHal hal{adc, encoder, motor};
+  Servo servo;
+};
+
+struct DriveJoint {
+  DriveBench b;
+  hal::sim::SimBridgeAdc adc{b.plant};
+  hal::ServoHal hal{adc, b.master, b.master};
+  Servo servo;
+};
+
+TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
+  const closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  DriveJoint d;
+  DirectJoint j;
+  ASSERT_TRUE(servo_init(d.servo, rig.servo).ok);
+  ASSERT_TRUE(servo_init(j.servo, rig.servo).ok);
+  d.b.master.start();
+
+  int start_tick = -1;
+  double max_diff = 0.0, max_tail_error = 0.0;
+  for (int k = 0; k < 60000; ++k) {
+    if (start_tick < 0 && torque_sensor_zeroed(d.servo.sensor) &&
+        torque_sensor_zeroed(j.servo.sensor) && d.b.master.available()) {
+      ASSERT_EQ(servo_set_mode(d.servo, Mode::kPosition), CommandResult::kOk);
+      ASSERT_EQ(servo_set_mode(j.servo, Mode::kPosition), CommandResult::kOk);
+      start_tick = k;
+    }
+    const double t = start_tick < 0 ? -1.0 : (k - start_tick) * kDt;
+    if (start_tick >= 0) {
+      const bool ramp = t < 1.0;
+      const double w = ramp ? 0.2 : 0.0;
+      const PositionSetpoint sp{static_cast<float>(0.2 * std::fmin(1.0, t)),
+                                static_cast<float>(w),
+                                static_cast<float>(ramp ? 8.0 * w + 0.1 : 0.0)};
+      servo_set_position(d.servo, sp);
+      servo_set_position(j.servo, sp);
+    }
+    servo_tick(d.servo, d.hal);  // servo, then the master, then the drive, then the plant
+    d.b.master.tick();
+    d.b.drive.tick(kDt);
+    d.b.plant.advance(kDt);
+    servo_tick(j.servo, j.hal);
+    j.plant.advance(kDt);
+
+    max_diff = std::fmax(max_diff, std::fabs(d.b.plant.theta_load_rad() - j.plant.theta_load_rad()));
+    if (t > 5.0) max_tail_error = std::fmax(max_tail_error, std::fabs(d.b.plant.theta_load_rad() - 0.2));
+  }
+  ASSERT_GE(start_tick, 0);
+  EXPECT_LT(start_tick, 1100);  // the auto-zero (1000 samples) is the wait, not the drive
+  EXPECT_LT((60000 - start_tick) * kDt, 6.0);
+  EXPECT_GT((60000 - start_tick) * kDt, 5.8);  // 1 s ramp + 4.8 s hold at least
+  EXPECT_LT(max_tail_error, 2.0e-3);
+  EXPECT_LT(max_diff, 0.6e-3);
+  EXPECT_EQ(d.servo.faults, 0);
+  EXPECT_EQ(d.b.master.faults(), 0);
+  EXPECT_TRUE(d.b.master.available());
+  // The drive reports the torque holding the link: m g l sin(0.2) = 3.51 N·m (70 per mille).
+  EXPECT_NEAR(d.b.master.torque_actual_Nm(), 7.2 * 9.81 * 0.25 * std::sin(0.2), 0.1);
+  std::printf("hold 0.2 rad: error %.3e rad at the end (direct %.3e), max |drive - direct| %.2e rad\n",
+              d.b.plant.theta_load_rad() - 0.2, j.plant.theta_load_rad() - 0.2, max_diff);
+}
+
+}  // namespace
