@@ -39,6 +39,12 @@ include(JtfFlags)  # jtf_core_flags, jtf_host_flags
 #   common/  hal/ (interfaces)  firmware/ (the core)  sim/ (physics)  hal/<backend>/
 #   closed_loop/ (core + backend + plant)  tools/
 
+option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
+if(JTF_HOST)
+  find_package(yaml-cpp REQUIRED)
+endif()
+
+add_subdirectory(common)
 add_subdirectory(firmware)
 add_subdirectory(firmware/can)
 add_subdirectory(firmware/cia402)
@@ -50,9 +56,7 @@ if(JTF_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
 if(JTF_HOST)
-  find_package(yaml-cpp REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)

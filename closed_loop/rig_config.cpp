@@ -9,6 +9,7 @@
 #include <utility>
 #include <sstream>
 
+#include "common/yaml_section.hpp"
 #include "firmware/config_check.hpp"
 
 namespace jtf::closed_loop {
@@ -22,121 +23,8 @@ using sim::PlantConfig;
 using sim::RotorConfig;
 using sim::SensorConfig;
 
-[[noreturn]] void fail(const std::string& key, const std::string& why) {
-  throw ConfigError(key + ": " + why);
-}
-
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-// A map section. Every key it is asked about becomes known; finish() then rejects the rest, so
-// each key is named once, where it is read.
-class Section {
- public:
-  Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
-    if (!node_.IsMap()) fail(path_.empty() ? "yaml" : path_, "must be a map of keys");
-  }
-
-  void finish() const {
-    for (const auto& item : node_) {
-      const std::string key = item.first.as<std::string>();
-      if (known_.count(key) == 0) fail(join(path_, key), "unknown key");
-    }
-  }
-
-  bool has(const char* key) const {
-    known_.insert(key);
-    return static_cast<bool>(node_[key]);
-  }
-  YAML::Node node(const char* key) const { return node_[key]; }
-  std::string path(const char* key) const { return join(path_, key); }
-
-  void read(const char* key, double& out) const {
-    if (has(key)) out = number(node_[key], path(key));
-  }
-  void read(const char* key, float& out) const {
-    if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
-  }
-  void read(const char* key, int& out) const {
-    if (has(key)) out = static_cast<int>(integer(node_[key], path(key)));
-  }
-  void read(const char* key, std::int64_t& out) const {
-    if (has(key)) out = integer(node_[key], path(key));
-  }
-  void read(const char* key, std::uint64_t& out) const {
-    if (!has(key)) return;
-    const std::int64_t v = integer(node_[key], path(key));
-    if (v < 0) fail(path(key), "must be >= 0");
-    out = static_cast<std::uint64_t>(v);
-  }
-  void read(const char* key, bool& out) const {
-    if (!has(key)) return;
-    try {
-      out = node_[key].as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(path(key), "must be true or false");
-    }
-  }
-  void read(const char* key, std::vector<double>& out) const {
-    if (has(key)) out = numbers(node_[key], path(key), 0);
-  }
-  // One of a few words, e.g. anti_windup: clamp | back_calculation.
-  template <class Enum>
-  void read_choice(const char* key,
-                   std::initializer_list<std::pair<const char*, Enum>> choices, Enum& out) const {
-    if (!has(key)) return;
-    const std::string word = node_[key].IsScalar() ? node_[key].Scalar() : "";
-    std::string names;
-    for (const auto& [name, value] : choices) {
-      if (word == name) {
-        out = value;
-        return;
-      }
-      names += (names.empty() ? "" : " or ") + std::string(name);
-    }
-    fail(path(key), "must be " + names + ", got '" + word + "'");
-  }
-
-  template <std::size_t N>
-  void read(const char* key, std::array<double, N>& out) const {
-    if (!has(key)) return;
-    const std::vector<double> v = numbers(node_[key], path(key), N);
-    std::copy(v.begin(), v.end(), out.begin());
-  }
-
-  static double number(const YAML::Node& n, const std::string& key) {
-    double v = 0.0;
-    if (!n.IsScalar()) fail(key, "must be a number");
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(key, "must be finite (NaN and Inf are rejected)");
-    return v;
-  }
-  static std::int64_t integer(const YAML::Node& n, const std::string& key) {
-    const double v = number(n, key);
-    if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail(key, "must be an integer");
-    return static_cast<std::int64_t>(v);
-  }
-  static std::vector<double> numbers(const YAML::Node& n, const std::string& key,
-                                     std::size_t exact_size) {
-    if (!n.IsSequence() || n.size() == 0) fail(key, "must be a non-empty list of numbers");
-    if (exact_size != 0 && n.size() != exact_size)
-      fail(key, "must have " + std::to_string(exact_size) + " entries");
-    std::vector<double> v;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      v.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-    return v;
-  }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  mutable std::set<std::string> known_;
-};
+using yaml::fail;
+using yaml::Section;
 
 ContinuousTf to_tf(const std::vector<double>& num, const std::vector<double>& den,
                    const std::string& key) {
@@ -176,7 +64,7 @@ void read_sensor(const Section& s, SensorConfig& c) {
     if (!m.IsSequence() || m.size() != 4) fail(s.path("sensitivity_matrix"), "must be 4 rows");
     for (std::size_t i = 0; i < 4; ++i) {
       const std::string key = s.path("sensitivity_matrix") + "[" + std::to_string(i) + "]";
-      const std::vector<double> row = Section::numbers(m[i], key, 6);
+      const std::vector<double> row = yaml::numbers(m[i], key, 6);
       std::copy(row.begin(), row.end(), c.sensitivity_matrix[i].begin());
     }
   }
@@ -275,12 +163,7 @@ void check_rig_config(const RigConfig& c) {
 }
 
 RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(std::string("yaml: ") + e.what());
-  }
+  const YAML::Node root = yaml::parse(yaml_text, "");
   RigConfig c = base;
   if (root.IsNull()) return c;  // an empty file changes nothing
   const Section top(root, "");
@@ -356,11 +239,7 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
 }
 
 RigConfig load_rig_config(const std::string& path, const RigConfig& base) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_rig_config(text.str(), base);
+  return parse_rig_config(yaml::read_file(path), base);
 }
 
 ContinuousTf parse_q_choice(const std::string& choice) {
@@ -370,16 +249,9 @@ ContinuousTf parse_q_choice(const std::string& choice) {
     read_q_filter(YAML::Node(choice), "--q", tf, prewarp);
     return tf;
   }
-  std::ifstream in(choice);
-  if (!in) throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(choice + ": yaml: " + e.what());
-  }
+  if (!std::ifstream(choice))
+    throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
+  const YAML::Node root = yaml::parse(yaml::read_file(choice), choice);
   if (root.IsMap() && root["q_filter"]) {
     // A file from jtf design-q may carry more keys (gamma, sos, ...): only q_filter is read.
     read_q_filter(root["q_filter"], choice + ": q_filter", tf, prewarp);

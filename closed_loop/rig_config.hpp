@@ -3,17 +3,16 @@
 // value of the wrong type, a NaN/Inf or an out-of-range value throws ConfigError whose message
 // starts with the dotted key, e.g. "servo.pid.kp: must be finite and >= 0". See docs/config.md.
 #pragma once
-#include <stdexcept>
 #include <string>
 
+#include "common/input_error.hpp"
 #include "firmware/config.hpp"
 #include "sim/plant_config.hpp"
 
 namespace jtf::closed_loop {
 
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Bad configuration: the one input error type of the host code (common/input_error.hpp).
+using ConfigError = jtf::InputError;
 
 struct RigConfig {
   sim::PlantConfig plant;

@@ -20,7 +20,7 @@ add_library(jtf_design_q STATIC
   weighted_norm.cpp)
 target_include_directories(jtf_design_q PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_design_q
-  PUBLIC jtf_tools_lib jtf_firmware Eigen3::Eigen yaml-cpp
+  PUBLIC jtf_tools_lib jtf_firmware Eigen3::Eigen jtf_yaml
   PRIVATE jtf_slicot)
 target_link_libraries(jtf_design_q PRIVATE jtf_host_flags)
 

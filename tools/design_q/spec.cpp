@@ -9,45 +9,27 @@
 #include <set>
 #include <sstream>
 
+#include "common/yaml_section.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {
 
-double number(const YAML::Node& n, const std::string& key) {
-  double v = 0.0;
-  try {
-    if (!n.IsScalar()) throw InputError(key + ": must be a number");
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(key + ": not a number ('" + n.Scalar() + "')");
-  }
-  if (!std::isfinite(v)) throw InputError(key + ": NaN or Inf");
-  return v;
-}
+using yaml::number;
 
 std::vector<double> numbers(const YAML::Node& n, const std::string& key) {
-  if (!n.IsSequence() || n.size() == 0) throw InputError(key + ": must be a non-empty list");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < n.size(); ++i)
-    out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-  return out;
-}
-
-void reject_unknown(const YAML::Node& map, const std::set<std::string>& known,
-                    const std::string& prefix) {
-  for (const auto& item : map) {
-    const std::string k = item.first.as<std::string>();
-    if (!known.count(k)) throw InputError(prefix + k + ": unknown key");
-  }
+  return yaml::numbers(n, key);
 }
 
 TransferFunction read_tf(const YAML::Node& n, const std::string& key) {
   if (!n.IsMap()) throw InputError(key + ": must be {num: [...], den: [...]}");
-  reject_unknown(n, {"num", "den"}, key + ".");
-  if (!n["num"] || !n["den"]) throw InputError(key + ": needs both num and den");
-  TransferFunction tf{numbers(n["num"], key + ".num"), numbers(n["den"], key + ".den")};
+  const yaml::Section section(n, key);
+  TransferFunction tf;
+  if (!section.has("num") || !section.has("den")) throw InputError(key + ": needs both num and den");
+  section.read("num", tf.num);
+  section.read("den", tf.den);
+  section.finish();
   require_stable_proper(tf, key);
   if (std::all_of(tf.num.begin(), tf.num.end(), [](double c) { return c == 0.0; }))
     throw InputError(key + ".num: identically zero");
@@ -90,14 +72,11 @@ TransferFunction w1_from_compliance(const TransferFunction& g) {
 }
 
 DesignSpec parse_design_spec(const std::string& yaml_text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(std::string("spec: yaml: ") + e.what());
-  }
+  const YAML::Node root = yaml::parse(yaml_text, "spec");
   if (!root.IsMap()) throw InputError("spec: must be a map with at least the key H");
-  reject_unknown(root, {"H", "W1", "G", "W2", "rate_Hz", "freqs_rad_s"}, "");
+  const yaml::Section top(root, "");
+  for (const char* key : {"H", "W1", "G", "W2", "rate_Hz", "freqs_rad_s"}) top.has(key);
+  top.finish();
   DesignSpec spec;
   if (!root["H"]) throw InputError("H: missing (the actuator dynamics H(s) is required)");
   spec.h = read_tf(root["H"], "H");
@@ -128,11 +107,7 @@ DesignSpec parse_design_spec(const std::string& yaml_text) {
 }
 
 DesignSpec load_design_spec(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_design_spec(text.str());
+  return parse_design_spec(yaml::read_file(path));
 }
 
 }  // namespace jtf::tools

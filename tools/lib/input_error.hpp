@@ -1,12 +1,9 @@
-// Bad input to a host tool: a missing column, NaN, too few samples, an unstable H, an improper
-// weight... `jtf` prints "error: <what>" and exits with 2, having written nothing.
+// The host tools' name for jtf::InputError (common/input_error.hpp).
 #pragma once
-#include <stdexcept>
+#include "common/input_error.hpp"
 
 namespace jtf::tools {
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using jtf::InputError;
 
 }  // namespace jtf::tools

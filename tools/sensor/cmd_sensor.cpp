@@ -1,12 +1,12 @@
 // `jtf sensor decouple | calibrate | modal | efficiency`: the torque sensor's characterisation
 // (sections 3-4), on rig CSVs or on the sim's (`jtf sim static`, `jtf sim hammer`).
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "common/yaml_section.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/lib/csv.hpp"
 #include "tools/lib/input_error.hpp"
@@ -36,34 +36,21 @@ GaugeLayout load_layout(const SensorOptions& o) {
     if (o.geometry == "six") return six_wing_layout();
     throw InputError("--geometry: must be four or six, got '" + o.geometry + "'");
   }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(o.config_path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(o.config_path + ": " + e.what());
-  }
-  if (!root.IsMap() || !root["sensitivity_matrix"] || !root["sign_vector"])
+  const YAML::Node root = yaml::parse(yaml::read_file(o.config_path), o.config_path);
+  if (!root.IsMap()) throw InputError(o.config_path + ": needs sensitivity_matrix and sign_vector");
+  const yaml::Section top(root, "");
+  if (!top.has("sensitivity_matrix") || !top.has("sign_vector"))
     throw InputError(o.config_path + ": needs sensitivity_matrix and sign_vector");
-  for (const auto& item : root) {
-    const std::string key = item.first.as<std::string>();
-    if (key != "sensitivity_matrix" && key != "sign_vector")
-      throw InputError(o.config_path + ": " + key + ": unknown key");
-  }
+  top.finish();
   GaugeLayout layout{o.config_path, {}, {}};
-  try {
-    for (const auto& row : root["sensitivity_matrix"]) {
-      if (row.size() != 6) throw InputError("sensitivity_matrix: each row needs 6 entries");
-      std::array<double, 6> r{};
-      for (std::size_t j = 0; j < 6; ++j) r[j] = row[j].as<double>();
-      layout.sensitivity_matrix.push_back(r);
-    }
-    for (const auto& t : root["sign_vector"]) layout.sign_vector.push_back(t.as<double>());
-  } catch (const YAML::Exception&) {
-    throw InputError(o.config_path + ": sensitivity_matrix and sign_vector must be numbers");
+  const YAML::Node rows = root["sensitivity_matrix"];
+  if (!rows.IsSequence()) throw InputError("sensitivity_matrix: must be a list of rows");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::vector<double> row =
+        yaml::numbers(rows[i], "sensitivity_matrix[" + std::to_string(i) + "]", 6);
+    layout.sensitivity_matrix.push_back({row[0], row[1], row[2], row[3], row[4], row[5]});
   }
-  for (const auto& row : layout.sensitivity_matrix)
-    for (double v : row)
-      if (!std::isfinite(v)) throw InputError("sensitivity_matrix: NaN or Inf");
+  layout.sign_vector = yaml::numbers(root["sign_vector"], "sign_vector");
   if (layout.sensitivity_matrix.empty() ||
       layout.sign_vector.size() != layout.sensitivity_matrix.size())
     throw InputError("sign_vector: one entry per gauge (row of sensitivity_matrix)");

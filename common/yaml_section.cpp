@@ -1,0 +1,110 @@
+#include "common/yaml_section.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace jtf::yaml {
+namespace {
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+}  // namespace
+
+void fail(const std::string& key, const std::string& why) { throw InputError(key + ": " + why); }
+
+YAML::Node parse(const std::string& text, const std::string& where) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError((where.empty() ? "" : where + ": ") + "yaml: " + e.what());
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+double number(const YAML::Node& n, const std::string& key) {
+  double v = 0.0;
+  if (!n.IsScalar()) fail(key, "must be a number");
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "must be a number, got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) fail(key, "must be finite (NaN and Inf are rejected)");
+  return v;
+}
+
+std::int64_t integer(const YAML::Node& n, const std::string& key) {
+  const double v = number(n, key);
+  if (v != std::floor(v) || std::fabs(v) > 9.0e15) fail(key, "must be an integer");
+  return static_cast<std::int64_t>(v);
+}
+
+std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t exact_size) {
+  if (!n.IsSequence() || n.size() == 0) fail(key, "must be a non-empty list of numbers");
+  if (exact_size != 0 && n.size() != exact_size)
+    fail(key, "must have " + std::to_string(exact_size) + " entries");
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    v.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
+  return v;
+}
+
+Section::Section(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+  if (!node_.IsMap()) fail(path_.empty() ? "yaml" : path_, "must be a map of keys");
+}
+
+void Section::finish() const {
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    if (known_.count(key) == 0) fail(join(path_, key), "unknown key");
+  }
+}
+
+bool Section::has(const char* key) const {
+  known_.insert(key);
+  return static_cast<bool>(node_[key]);
+}
+
+std::string Section::path(const char* key) const { return join(path_, key); }
+
+void Section::read(const char* key, double& out) const {
+  if (has(key)) out = number(node_[key], path(key));
+}
+void Section::read(const char* key, float& out) const {
+  if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
+}
+void Section::read(const char* key, int& out) const {
+  if (has(key)) out = static_cast<int>(integer(node_[key], path(key)));
+}
+void Section::read(const char* key, std::int64_t& out) const {
+  if (has(key)) out = integer(node_[key], path(key));
+}
+void Section::read(const char* key, std::uint64_t& out) const {
+  if (!has(key)) return;
+  const std::int64_t v = integer(node_[key], path(key));
+  if (v < 0) fail(path(key), "must be >= 0");
+  out = static_cast<std::uint64_t>(v);
+}
+void Section::read(const char* key, bool& out) const {
+  if (!has(key)) return;
+  try {
+    out = node_[key].as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(path(key), "must be true or false");
+  }
+}
+void Section::read(const char* key, std::vector<double>& out) const {
+  if (has(key)) out = numbers(node_[key], path(key));
+}
+
+}  // namespace jtf::yaml
