@@ -14,7 +14,6 @@ namespace {
 
 using closed_loop::SimJoint;
 
-using jtf::kPi;
 
 // Running RMS / max of the tracking error and RMS of tau_J over the scored window.
 struct Score {

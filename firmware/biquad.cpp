@@ -38,7 +38,6 @@ using Complex = std::complex<double>;
 using CompanionMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFilterOrder, kMaxFilterOrder>;
 
-using jtf::kPi;
 constexpr double kStabilityMargin = 1e-9;  // a complex pole is stable if Re p < -margin |p|
 constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue solve
 

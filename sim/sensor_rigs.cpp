@@ -10,7 +10,6 @@
 namespace jtf::sim {
 namespace {
 
-using jtf::kPi;
 
 // Triangle 0 -> 1 -> 0 over u in [0, 1]; `rising` tells the branch.
 double triangle(double u, bool& rising) {

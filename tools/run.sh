@@ -3,16 +3,18 @@
 #   tools/run.sh demo   run the chapter's experiments on the simulated joint, print a table,
 #                       write CSVs and SVG plots under out/
 #   tools/run.sh test   build and run every test (ctest): the host suites, the fuzz targets
-#                       briefly; non-zero exit on any failure
+#                       briefly, then the lint; non-zero exit on any failure
 # Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
-#       fuzz [seconds] (each libFuzzer target for longer, default 120 s)
+#       fuzz [seconds] (each libFuzzer target for longer, default 120 s) |
+#       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh)
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
-          libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev)
+          libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
+          clang-tidy)
 
 install_missing() {
   local missing=()
@@ -43,6 +45,12 @@ case "$cmd" in
     ctest --preset host -j "$(nproc)"
     build fuzz
     ctest --preset fuzz
+    tools/lint.sh build/host
+    ;;
+  lint)
+    install_missing
+    cmake --preset host >/dev/null
+    tools/lint.sh build/host
     ;;
   fuzz)
     install_missing
@@ -67,5 +75,5 @@ case "$cmd" in
     build host >/dev/null
     build/host/bin/jtf_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
     ;;
-  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench|fuzz [seconds]" >&2; exit 2 ;;
+  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench|fuzz [seconds]|lint" >&2; exit 2 ;;
 esac

@@ -57,7 +57,6 @@ std::uint16_t controlword_for(PowerState state, DriveRequest request) {
         case PowerState::kSwitchOnDisabled: return kCwShutdown;   // T2
         case PowerState::kReadyToSwitchOn: return kCwSwitchOn;    // T3
         case PowerState::kSwitchedOn:                             // T4 or stay
-          return enable ? kCwEnableOperation : kCwSwitchOn;
         case PowerState::kOperationEnabled:                       // stay or T5
           return enable ? kCwEnableOperation : kCwSwitchOn;
         case PowerState::kQuickStopActive:                        // T16 or T12

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -35,7 +36,7 @@ bool LoopRunner::start(const LoopOptions& o, std::string& error) {
       ok = false;
     }
   }
-  period_ns_ = static_cast<std::uint64_t>(1e9 / o.rate_Hz + 0.5);
+  period_ns_ = static_cast<std::uint64_t>(std::llround(1e9 / o.rate_Hz));
   next_ns_ = monotonic_ns() + period_ns_;
   return ok;
 }

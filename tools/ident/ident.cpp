@@ -14,7 +14,6 @@ namespace {
 
 using cplx = std::complex<double>;
 
-using jtf::kPi;
 constexpr std::size_t kMinSegments = 4;         // coherence of unrelated signals averages 1 / K
 constexpr std::size_t kAutoMinSegments = 8;     // the automatic segment keeps at least this many
 constexpr std::size_t kAutoMaxSamples = 16384;  // ... and at most this long (2^14)

@@ -13,7 +13,6 @@
 namespace jtf::tools {
 namespace {
 
-using jtf::kPi;
 
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
