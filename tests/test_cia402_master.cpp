@@ -97,7 +97,7 @@ TEST(Cia402Master, SetupAbortIsReportedWithItsCode) {
   auto out = b.reply(sdo_abort(0x581, 0x6060, 0, kAbortValueRange));
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(b.master.phase(), MasterPhase::kFault);
-  EXPECT_EQ(b.master.faults(), cia402::kMasterFaultSdo);
+  EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kSdo));
   EXPECT_EQ(b.master.sdo_abort_code(), 0x06090030u);
   EXPECT_EQ(b.master.sdo_abort_index(), 0x6060);
   EXPECT_FALSE(b.master.available());
@@ -116,7 +116,7 @@ TEST(Cia402Master, SetupSdoTimeoutAbortsWith05040000) {
   EXPECT_EQ(master.phase(), MasterPhase::kConfigure);
   EXPECT_TRUE(drain(*b.drive).empty());
   master.tick();  // the 50th tick without a response
-  EXPECT_EQ(master.faults(), cia402::kMasterFaultSdo);
+  EXPECT_EQ(master.faults(), bit(cia402::MasterFault::kSdo));
   EXPECT_EQ(master.sdo_abort_code(), kAbortTimeout);
   EXPECT_EQ(master.sdo_abort_index(), 0x1000);
   const auto out = drain(*b.drive);
@@ -129,13 +129,13 @@ TEST(Cia402Master, WrongModeDisplayOrNoBootUpFail) {
     ScriptBench b;
     script_to_setup_step(b, 3);  // the master now reads 0x6061
     b.reply(sdo_upload_response(1, 0x6061, 0, 8, 1));  // CSP, not CST
-    EXPECT_EQ(b.master.faults(), cia402::kMasterFaultMode);
+    EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kMode));
   }
   {
     ScriptBench b;
     b.master.start();
     for (std::uint32_t i = 0; i <= b.config.response_timeout_ticks + 1; ++i) b.tick();
-    EXPECT_EQ(b.master.faults(), cia402::kMasterFaultBootTimeout);
+    EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kBootTimeout));
   }
 }
 
@@ -163,7 +163,7 @@ TEST(Cia402Master, BusOffIsAFault) {
   Cia402Master master(bus, MasterConfig{});
   master.start();
   master.tick();
-  EXPECT_EQ(master.faults(), cia402::kMasterFaultBusOff);
+  EXPECT_EQ(master.faults(), bit(cia402::MasterFault::kBusOff));
   EXPECT_EQ(master.phase(), MasterPhase::kFault);
 }
 

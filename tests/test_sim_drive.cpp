@@ -91,8 +91,8 @@ TEST(MasterWithSimDrive, DriveFaultIsReportedZeroCommandedAndFaultResetRecovers)
   b.drive.set_fault();
   b.seen.clear();
   b.step(2);
-  EXPECT_EQ(b.master.faults(), cia402::kMasterFaultDrive);
-  EXPECT_STREQ(cia402::master_fault_name(b.master.faults()), "drive fault");
+  EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kDrive));
+  EXPECT_STREQ(cia402::to_string(lowest_bit<cia402::MasterFault>(b.master.faults())), "drive fault");
   EXPECT_FALSE(b.master.available());
   EXPECT_EQ(b.master.last_emcy_code(), 0x2310);
   EXPECT_EQ(b.master.last_target_torque(), 0);
@@ -101,7 +101,7 @@ TEST(MasterWithSimDrive, DriveFaultIsReportedZeroCommandedAndFaultResetRecovers)
   b.step(20);
   EXPECT_EQ(b.master.power_state(), PowerState::kFault);
   EXPECT_EQ(b.master.statusword(), 0x0218);
-  EXPECT_EQ(b.master.faults(), cia402::kMasterFaultDrive);  // latched until reset
+  EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kDrive));  // latched until reset
 
   b.seen.clear();
   b.master.fault_reset();
@@ -170,7 +170,7 @@ TEST(MasterWithSimDrive, HeartbeatTimeoutFaultsTheMaster) {
     b.step();
     ++k;
   }
-  EXPECT_EQ(b.master.faults(), cia402::kMasterFaultHeartbeat);
+  EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kHeartbeat));
   EXPECT_GE(k, 250 - 100);
   EXPECT_LE(k, 251);
   EXPECT_EQ(b.master.phase(), MasterPhase::kFault);
@@ -198,7 +198,7 @@ TEST(MasterWithSimDrive, MissingTpdosFaultTheMaster) {
   for (int i = 0; i < 9; ++i) b.master.tick();
   EXPECT_EQ(b.master.faults(), 0);
   b.master.tick();
-  EXPECT_EQ(b.master.faults(), cia402::kMasterFaultPdoTimeout);
+  EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kPdoTimeout));
   EXPECT_FALSE(b.master.available());
 }
 
@@ -207,7 +207,7 @@ TEST(MasterWithSimDrive, ADriveThatRebootsIsAFault) {
   ASSERT_GT(b.bring_up(50), 0);
   b.spy->send(nmt_frame(NmtCommand::kResetNode, 1));  // someone else resets the drive
   b.step(2);
-  EXPECT_EQ(b.master.faults() & cia402::kMasterFaultNmtState, cia402::kMasterFaultNmtState);
+  EXPECT_EQ(b.master.faults() & bit(cia402::MasterFault::kNmtState), bit(cia402::MasterFault::kNmtState));
   EXPECT_FALSE(b.master.available());
 }
 

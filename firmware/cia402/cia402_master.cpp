@@ -30,22 +30,22 @@ bool is_fault(PowerState s) {
 
 }  // namespace
 
-const char* master_fault_name(std::uint16_t code) {
-  switch (code) {
-    case kMasterFaultNone: return "none";
-    case kMasterFaultDrive: return "drive fault";
-    case kMasterFaultHeartbeat: return "heartbeat timeout";
-    case kMasterFaultNmtState: return "drive not operational";
-    case kMasterFaultBootTimeout: return "no boot-up";
-    case kMasterFaultSdo: return "set-up SDO failed";
-    case kMasterFaultMode: return "mode display is not CST";
-    case kMasterFaultDevice: return "not a CiA 402 drive / rated torque 0";
-    case kMasterFaultStartTimeout: return "no TPDO after NMT start";
-    case kMasterFaultEnableTimeout: return "operation enabled not reached";
-    case kMasterFaultPdoTimeout: return "TPDO timeout";
-    case kMasterFaultBusOff: return "bus-off";
-    default: return "?";
+const char* to_string(MasterFault fault) {
+  switch (fault) {
+    case MasterFault::kNone: return "none";
+    case MasterFault::kDrive: return "drive fault";
+    case MasterFault::kHeartbeat: return "heartbeat timeout";
+    case MasterFault::kNmtState: return "drive not operational";
+    case MasterFault::kBootTimeout: return "no boot-up";
+    case MasterFault::kSdo: return "set-up SDO failed";
+    case MasterFault::kMode: return "mode display is not CST";
+    case MasterFault::kDevice: return "not a CiA 402 drive / rated torque 0";
+    case MasterFault::kStartTimeout: return "no TPDO after NMT start";
+    case MasterFault::kEnableTimeout: return "operation enabled not reached";
+    case MasterFault::kPdoTimeout: return "TPDO timeout";
+    case MasterFault::kBusOff: return "bus-off";
   }
+  return "?";
 }
 
 const char* to_string(MasterPhase phase) {
@@ -86,16 +86,16 @@ void Cia402Master::start() {
 }
 
 void Cia402Master::fault_reset() {
-  if (faults_ == kMasterFaultDrive && phase_ == MasterPhase::kRun) {
+  if (faults_ == bit(MasterFault::kDrive) && phase_ == MasterPhase::kRun) {
     reset_pending_ = true;
     reset_ticks_ = 0;
-  } else if (faults_ != kMasterFaultNone || phase_ == MasterPhase::kFault) {
+  } else if (faults_ != bit(MasterFault::kNone) || phase_ == MasterPhase::kFault) {
     start();
   }
 }
 
 bool Cia402Master::available() const {
-  return phase_ == MasterPhase::kRun && faults_ == kMasterFaultNone &&
+  return phase_ == MasterPhase::kRun && faults_ == bit(MasterFault::kNone) &&
          request_ == DriveRequest::kOperationEnabled &&
          power_state() == PowerState::kOperationEnabled;
 }
@@ -104,14 +104,14 @@ float Cia402Master::torque_actual_Nm() const {
   return per_mille_to_torque(torque_actual_pm_, rated_torque_Nm_);
 }
 
-void Cia402Master::fail(std::uint16_t bits) {
-  faults_ = static_cast<std::uint16_t>(faults_ | bits);
-  if ((bits & ~kMasterFaultDrive) != 0) phase_ = MasterPhase::kFault;
+void Cia402Master::fail(MasterFault fault) {
+  faults_ = static_cast<std::uint16_t>(faults_ | bit(fault));
+  if (fault != MasterFault::kDrive) phase_ = MasterPhase::kFault;
 }
 
 void Cia402Master::send(const hal::CanFrame& frame) {
   const hal::CanStatus status = bus_.send(frame);
-  if (status == hal::CanStatus::kBusOff) fail(kMasterFaultBusOff);
+  if (status == hal::CanStatus::kBusOff) fail(MasterFault::kBusOff);
   else if (status != hal::CanStatus::kOk) ++tx_errors_;
 }
 
@@ -135,7 +135,7 @@ void Cia402Master::tick() {
   sdo_.tick(bus_);
   if (heartbeat_armed_ && ++heartbeat_ticks_ > config_.heartbeat_timeout_ticks) {
     heartbeat_armed_ = false;
-    fail(kMasterFaultHeartbeat);
+    fail(MasterFault::kHeartbeat);
   }
 
   switch (phase_) {
@@ -145,7 +145,7 @@ void Cia402Master::tick() {
         wait_ticks_ = 0;
         configure_step();
       } else if (++wait_ticks_ > config_.response_timeout_ticks) {
-        fail(kMasterFaultBootTimeout);
+        fail(MasterFault::kBootTimeout);
       }
       break;
     case MasterPhase::kConfigure:
@@ -158,7 +158,7 @@ void Cia402Master::tick() {
         tpdo_ticks_ = 0;
         run_step();
       } else if (++wait_ticks_ > config_.response_timeout_ticks) {
-        fail(kMasterFaultStartTimeout);
+        fail(MasterFault::kStartTimeout);
       }
       break;
     case MasterPhase::kRun:
@@ -198,9 +198,9 @@ void Cia402Master::on_heartbeat(NmtState state) {
     if (phase_ == MasterPhase::kWaitBoot) boot_seen_ = true;
     else if (phase_ == MasterPhase::kConfigure || phase_ == MasterPhase::kStart ||
              phase_ == MasterPhase::kRun)
-      fail(kMasterFaultNmtState);  // the drive rebooted under us
+      fail(MasterFault::kNmtState);  // the drive rebooted under us
   } else if (phase_ == MasterPhase::kRun && state != NmtState::kOperational) {
-    fail(kMasterFaultNmtState);
+    fail(MasterFault::kNmtState);
   }
 }
 
@@ -227,7 +227,7 @@ void Cia402Master::configure_step() {
     sdo_abort_index_ = sdo_.index();
     sdo_abort_sub_ = sdo_.subindex();
     sdo_.acknowledge();
-    fail(kMasterFaultSdo);
+    fail(MasterFault::kSdo);
     return;
   }
   if (status == SdoStatus::kDone) {
@@ -235,7 +235,7 @@ void Cia402Master::configure_step() {
     sdo_.acknowledge();
     switch (setup_step_) {
       case 0:
-        if ((v & 0xFFFFu) != kDeviceProfile402) return fail(kMasterFaultDevice);
+        if ((v & 0xFFFFu) != kDeviceProfile402) return fail(MasterFault::kDevice);
         break;
       case 1:
         heartbeat_armed_ = config_.heartbeat_producer_ms > 0;
@@ -243,10 +243,10 @@ void Cia402Master::configure_step() {
         break;
       case 3:
         if (static_cast<std::int8_t>(v & 0xFFu) != kModeCyclicSyncTorque)
-          return fail(kMasterFaultMode);
+          return fail(MasterFault::kMode);
         break;
       case 4:
-        if (v == 0) return fail(kMasterFaultDevice);
+        if (v == 0) return fail(MasterFault::kDevice);
         rated_torque_Nm_ = static_cast<float>(v) * 0.001f;
         break;
       default:
@@ -270,24 +270,24 @@ void Cia402Master::configure_step() {
     sdo_abort_code_ = kAbortTimeout;
     sdo_abort_index_ = s.index;
     sdo_abort_sub_ = 0;
-    fail(kMasterFaultSdo);
+    fail(MasterFault::kSdo);
   }
 }
 
 void Cia402Master::run_step() {
   const PowerState s = power_state();
   if (is_fault(s)) {
-    faults_ = static_cast<std::uint16_t>(faults_ | kMasterFaultDrive);
-  } else if ((faults_ & kMasterFaultDrive) != 0) {
-    faults_ = static_cast<std::uint16_t>(faults_ & ~kMasterFaultDrive);  // reset succeeded
+    faults_ = static_cast<std::uint16_t>(faults_ | bit(MasterFault::kDrive));
+  } else if ((faults_ & bit(MasterFault::kDrive)) != 0) {
+    faults_ = static_cast<std::uint16_t>(faults_ & ~bit(MasterFault::kDrive));  // reset succeeded
     reset_pending_ = false;
   }
-  if (++tpdo_ticks_ > config_.pdo_timeout_ticks) return fail(kMasterFaultPdoTimeout);
+  if (++tpdo_ticks_ > config_.pdo_timeout_ticks) return fail(MasterFault::kPdoTimeout);
   // A fault that outlives the reset: give up, bit 7 low again (the next reset is a new edge).
   if (reset_pending_ && ++reset_ticks_ > config_.response_timeout_ticks) reset_pending_ = false;
   if (request_ == DriveRequest::kOperationEnabled && s != PowerState::kOperationEnabled &&
-      (faults_ & kMasterFaultDrive) == 0) {
-    if (++wait_ticks_ > config_.enable_timeout_ticks) fail(kMasterFaultEnableTimeout);
+      (faults_ & bit(MasterFault::kDrive)) == 0) {
+    if (++wait_ticks_ > config_.enable_timeout_ticks) fail(MasterFault::kEnableTimeout);
   } else {
     wait_ticks_ = 0;
   }

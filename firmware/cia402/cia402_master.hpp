@@ -16,7 +16,7 @@
 //   kFault      a communication or set-up fault: once NMT start was sent, RPDO {0x00 disable
 //               voltage, 0} + SYNC keep going (a live drive turns its power stage off);
 //               fault_reset() starts over from kReset
-// A drive fault (statusword: fault / fault reaction active) is reported (kMasterFaultDrive)
+// A drive fault (statusword: fault / fault reaction active) is reported (MasterFault::kDrive)
 // and zero torque is commanded; fault_reset() then sends the controlword bit 7 rising edge and,
 // once the drive is back in switch on disabled, the enable sequence runs again.
 //
@@ -25,6 +25,7 @@
 #pragma once
 #include <cstdint>
 
+#include "common/enum_bits.hpp"
 #include "firmware/cia402/canopen_frames.hpp"
 #include "firmware/cia402/cia402_state.hpp"
 #include "firmware/cia402/sdo_client.hpp"
@@ -48,21 +49,21 @@ struct MasterConfig {
 };
 
 // Latched master faults (bits); the lowest set bit is the first to report.
-enum MasterFault : std::uint16_t {
-  kMasterFaultNone = 0,
-  kMasterFaultDrive = 1u << 0,          // statusword: fault or fault reaction active
-  kMasterFaultHeartbeat = 1u << 1,      // no heartbeat within the consumer time
-  kMasterFaultNmtState = 1u << 2,       // the drive left operational or rebooted
-  kMasterFaultBootTimeout = 1u << 3,    // no boot-up after NMT reset node
-  kMasterFaultSdo = 1u << 4,            // a set-up SDO aborted or timed out (sdo_abort_code())
-  kMasterFaultMode = 1u << 5,           // 0x6061 does not display CST (10)
-  kMasterFaultDevice = 1u << 6,         // 0x1000 is not profile 402, or 0x6076 is 0
-  kMasterFaultStartTimeout = 1u << 7,   // no TPDO1 after NMT start
-  kMasterFaultEnableTimeout = 1u << 8,  // operation enabled not reached
-  kMasterFaultPdoTimeout = 1u << 9,     // TPDO1 stopped while running
-  kMasterFaultBusOff = 1u << 10,        // the CAN controller is bus-off
+enum class MasterFault : std::uint16_t {
+  kNone = 0,
+  kDrive = 1u << 0,          // statusword: fault or fault reaction active
+  kHeartbeat = 1u << 1,      // no heartbeat within the consumer time
+  kNmtState = 1u << 2,       // the drive left operational or rebooted
+  kBootTimeout = 1u << 3,    // no boot-up after NMT reset node
+  kSdo = 1u << 4,            // a set-up SDO aborted or timed out (sdo_abort_code())
+  kMode = 1u << 5,           // 0x6061 does not display CST (10)
+  kDevice = 1u << 6,         // 0x1000 is not profile 402, or 0x6076 is 0
+  kStartTimeout = 1u << 7,   // no TPDO1 after NMT start
+  kEnableTimeout = 1u << 8,  // operation enabled not reached
+  kPdoTimeout = 1u << 9,     // TPDO1 stopped while running
+  kBusOff = 1u << 10,        // the CAN controller is bus-off
 };
-const char* master_fault_name(std::uint16_t fault_code);
+const char* to_string(MasterFault fault);
 
 enum class MasterPhase : std::uint8_t { kIdle, kReset, kWaitBoot, kConfigure, kStart, kRun, kFault };
 const char* to_string(MasterPhase phase);
@@ -112,7 +113,7 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
   void run_step();
   void send(const hal::CanFrame& frame);
   void send_cyclic();
-  void fail(std::uint16_t fault_bits);  // latches; a non-drive fault enters kFault
+  void fail(MasterFault fault);  // latches; a non-drive fault enters kFault
 
   hal::CanBus& bus_;
   MasterConfig config_;
