@@ -28,6 +28,12 @@ jtf_test(test_canopen_frames LABEL unit LINK jtf_cia402 jtf_hal_loopback)
 jtf_test(test_sdo_client LABEL unit LINK jtf_cia402 jtf_hal_loopback)
 jtf_test(test_cia402_master LABEL unit LINK jtf_cia402 jtf_hal_loopback)
 jtf_test(test_cia402_state LABEL unit LINK jtf_closed_loop_cia402)
+# The hal::CanBus contract (tests/can_contract.hpp) on the loopback backend; on SocketCAN it runs
+# in socketcan_contract below (it needs vcan0, so no gtest discovery).
+jtf_test(test_can_contract_loopback LABEL unit LINK jtf_hal_loopback)
+add_executable(test_can_contract_socketcan test_can_contract_socketcan.cpp)
+target_link_libraries(test_can_contract_socketcan PRIVATE jtf_hal_linux jtf_host_flags GTest::gtest
+                      GTest::gtest_main)
 # sim/ and the rig's YAML.
 jtf_test(test_plant LABEL unit LINK jtf_sim)
 jtf_test(test_rig_config LABEL unit LINK jtf_closed_loop)
@@ -60,7 +66,8 @@ set_tests_properties(layers_include_directions layers_checker_rejects_upward_inc
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
 # native, hence the lock.
-foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune)
+foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune
+               socketcan_contract)
   add_test(NAME ${script}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600

@@ -82,6 +82,7 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
     d.b.master.tick();
     d.b.drive.tick(kDt);
     d.b.plant.advance(kDt);
+    drain(*d.b.spy);  // as DriveBench::step(): a full endpoint holds up the bus (kFull)
     servo_tick(j.servo, j.hal);
     j.plant.advance(kDt);
 

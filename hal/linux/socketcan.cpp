@@ -58,12 +58,14 @@ bool SocketCan::open(const std::string& interface, const CanFilter* filters, int
 }
 
 CanStatus SocketCan::send(const CanFrame& frame) {
-  if (fd_ < 0 || frame.dlc > 8) return CanStatus::kError;
+  // An id that does not fit its format would set the kernel's flag bits (an extended id above
+  // 29 bits becomes an error frame) or lose its top bits: refused, as the contract says.
+  if (fd_ < 0 || !frame_is_valid(frame)) return CanStatus::kError;
   if (bus_off_) return CanStatus::kBusOff;
   can_frame raw{};
   raw.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0u) | (frame.rtr ? CAN_RTR_FLAG : 0u);
   raw.can_dlc = frame.dlc;
-  std::memcpy(raw.data, frame.data, frame.dlc);
+  if (!frame.rtr) std::memcpy(raw.data, frame.data, frame.dlc);  // a remote frame has no data
   const ssize_t n = ::write(fd_, &raw, sizeof raw);
   if (n == static_cast<ssize_t>(sizeof raw)) {
     ++stats_.sent;
@@ -89,7 +91,8 @@ CanStatus SocketCan::receive(CanFrame& frame) {
     msg.msg_control = control;
     msg.msg_controllen = sizeof control;
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) return (errno == EAGAIN || errno == EWOULDBLOCK) ? CanStatus::kEmpty : CanStatus::kError;
+    if (n < 0)
+      return (errno == EAGAIN || errno == EWOULDBLOCK) ? CanStatus::kEmpty : CanStatus::kError;
     if (n != static_cast<ssize_t>(sizeof raw)) continue;  // not a classic frame
     if (raw.can_id & CAN_ERR_FLAG) {
       ++stats_.error_frames;
@@ -108,7 +111,7 @@ CanStatus SocketCan::receive(CanFrame& frame) {
     frame.rtr = (raw.can_id & CAN_RTR_FLAG) != 0;
     frame.id = raw.can_id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
     frame.dlc = raw.can_dlc > 8 ? 8 : raw.can_dlc;
-    std::memcpy(frame.data, raw.data, frame.dlc);
+    if (!frame.rtr) std::memcpy(frame.data, raw.data, frame.dlc);
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
         timespec ts;
