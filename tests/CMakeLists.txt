@@ -40,6 +40,7 @@ jtf_test(test_rig_config LABEL unit LINK jtf_closed_loop)
 # Host tools.
 jtf_test(test_sensor_tools LABEL unit LINK jtf_sensor)
 jtf_test(test_design_q LABEL unit LINK jtf_design_q)
+jtf_test(test_bus_client LABEL unit LINK jtf_can_client jtf_hal_loopback)
 # closed_loop/: the core, a backend and the plant.
 jtf_test(test_servo_sim LABEL simulation LINK jtf_closed_loop)
 jtf_test(test_experiments LABEL simulation LINK jtf_closed_loop)

@@ -12,8 +12,7 @@ namespace {
 hal::CanFrame frame_for(Function f, std::uint8_t node) {
   hal::CanFrame out;
   out.id = can_id(f, node);
-  const FrameSpec* spec = find_frame(static_cast<std::uint8_t>(f));
-  out.dlc = spec ? spec->length : 0;
+  out.dlc = frame_spec(f).length;
   return out;
 }
 
@@ -24,19 +23,18 @@ void send(JointNode& node, hal::CanBus& bus, const hal::CanFrame& frame) {
 void reject(JointNode& node, hal::CanBus& bus, ErrorReason reason, std::uint8_t function) {
   ++node.frames_rejected;
   hal::CanFrame out = frame_for(Function::kError, node.node_id);
-  const FrameSpec& spec = *find_frame(static_cast<std::uint8_t>(Function::kError));
+  const FrameSpec& spec = frame_spec(Function::kError);
   encode_field(spec.fields[0], static_cast<float>(reason), out.data);
   encode_field(spec.fields[1], static_cast<float>(function), out.data);
   encode_field(spec.fields[2], static_cast<float>(node.frames_rejected), out.data);
   send(node, bus, out);
 }
 
-void ack(JointNode& node, hal::CanBus& bus, std::uint16_t index, std::uint8_t status,
-         float value) {
+void ack(JointNode& node, hal::CanBus& bus, Param param, ParamStatus status, float value) {
   hal::CanFrame out = frame_for(Function::kParamAck, node.node_id);
-  const FrameSpec& spec = *find_frame(static_cast<std::uint8_t>(Function::kParamAck));
-  encode_field(spec.fields[0], index, out.data);
-  encode_field(spec.fields[1], status, out.data);
+  const FrameSpec& spec = frame_spec(Function::kParamAck);
+  encode_field(spec.fields[0], index_of(param), out.data);
+  encode_field(spec.fields[1], static_cast<float>(status), out.data);
   encode_field(spec.fields[2], value, out.data);
   send(node, bus, out);
 }
@@ -58,14 +56,17 @@ bool check_fields(const FrameSpec& spec, const std::uint8_t* data, ErrorReason& 
   return true;
 }
 
-std::uint16_t u16(float v) { return static_cast<std::uint16_t>(v); }
+Param param_of(float index) { return static_cast<Param>(static_cast<std::uint16_t>(index)); }
+
+std::uint8_t flag(StatusFlag f, bool set) { return set ? static_cast<std::uint8_t>(f) : 0u; }
 
 }  // namespace
 
 std::uint8_t joint_node_flags(const Servo& servo) {
-  return static_cast<std::uint8_t>((servo.mode != Mode::kDisabled ? 1u : 0u) |
-                                   (servo.jtf_enabled ? 2u : 0u) |
-                                   (torque_sensor_zeroed(servo.sensor) ? 4u : 0u));
+  return static_cast<std::uint8_t>(
+      flag(StatusFlag::kEnabled, servo.mode != Mode::kDisabled) |
+      flag(StatusFlag::kJtfOn, servo.jtf_enabled) |
+      flag(StatusFlag::kSensorZeroed, torque_sensor_zeroed(servo.sensor)));
 }
 
 bool joint_node_init(JointNode& node, std::uint8_t node_id, const Servo& servo) {
@@ -84,8 +85,9 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
   }
   const std::uint8_t target = node_of(frame.id), function = function_of(frame.id);
   if (target == 0) {  // broadcast: only "disable all" is honoured
-    if (function == static_cast<std::uint8_t>(Function::kSetMode) && frame.dlc == 1 &&
-        frame.data[0] == 0)
+    if (function == static_cast<std::uint8_t>(Function::kSetMode) &&
+        frame.dlc == frame_spec(Function::kSetMode).length &&
+        frame.data[0] == static_cast<std::uint8_t>(ModeCommand::kDisable))
       servo_set_mode(servo, Mode::kDisabled);
     return;
   }
@@ -103,11 +105,14 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
   CommandResult result = CommandResult::kOk;
   switch (static_cast<Function>(function)) {
     case Function::kSetMode: {
-      const std::uint8_t command = d[0];
-      if (command == 0) result = servo_set_mode(servo, Mode::kDisabled);
-      else if (command == 1) result = servo_set_mode(servo, node.selected_mode);
+      const auto command = static_cast<ModeCommand>(d[0]);  // in range: check_fields
+      if (command == ModeCommand::kDisable)
+        result = servo_set_mode(servo, Mode::kDisabled);
+      else if (command == ModeCommand::kEnable)
+        result = servo_set_mode(servo, node.selected_mode);
       else {
-        node.selected_mode = command == 2 ? Mode::kTorque : Mode::kPosition;
+        node.selected_mode =
+            command == ModeCommand::kSelectTorque ? Mode::kTorque : Mode::kPosition;
         if (servo.mode != Mode::kDisabled) result = servo_set_mode(servo, node.selected_mode);
       }
       break;
@@ -121,31 +126,32 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
       result = servo_set_torque(servo, decode_field(spec->fields[0], d));
       break;
     case Function::kJtf:
-      result = servo_set_jtf(servo, d[0] == 1);
+      result = servo_set_jtf(servo, d[0] == static_cast<std::uint8_t>(JtfCommand::kOn));
       break;
     case Function::kClearFaults:
       servo_clear_faults(servo);
       break;
     case Function::kParamRead: {
-      const std::uint16_t index = u16(decode_field(spec->fields[0], d));
+      const Param param = param_of(decode_field(spec->fields[0], d));
       float value = 0.0f;
-      const std::uint8_t status = joint_node_read_param(node, servo, index, value);
-      ack(node, bus, index, status, value);
+      const ParamStatus status = joint_node_read_param(node, servo, param, value);
+      ack(node, bus, param, status, value);
       break;
     }
     case Function::kParamWrite: {
-      const std::uint16_t index = u16(decode_field(spec->fields[0], d));
-      const std::uint8_t status =
-          joint_node_write_param(node, servo, index, decode_field(spec->fields[1], d));
+      const Param param = param_of(decode_field(spec->fields[0], d));
+      const ParamStatus status =
+          joint_node_write_param(node, servo, param, decode_field(spec->fields[1], d));
       float value = 0.0f;
-      joint_node_read_param(node, servo, index, value);
-      ack(node, bus, index, status, value);
+      joint_node_read_param(node, servo, param, value);
+      ack(node, bus, param, status, value);
       break;
     }
     case Function::kSaveConfig: {
       if (raw_u32(d, 0) != kSaveMagic) return reject(node, bus, ErrorReason::kOutOfRange, function);
       const bool saved = node.save_config && node.save_config(node.save_context, servo, node);
-      ack(node, bus, 0xFFFF, saved ? 0 : 5, 0.0f);
+      ack(node, bus, Param::kSaveConfigAck, saved ? ParamStatus::kOk : ParamStatus::kSaveFailed,
+          0.0f);
       break;
     }
     default:
@@ -166,21 +172,22 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
       --countdown;
       return false;
     }
-    countdown = static_cast<std::uint32_t>(servo.config.rate_Hz / rate_Hz + 0.5f) - 1u;
+    countdown = static_cast<std::uint32_t>(std::lround(servo.config.rate_Hz / rate_Hz)) - 1u;
     return true;
   };
   if (due(node.telemetry_rate_Hz, node.ticks_to_telemetry)) {
-    const auto spec = [](Function f) { return *find_frame(static_cast<std::uint8_t>(f)); };
     hal::CanFrame motion = frame_for(Function::kTelemetryMotion, node.node_id);
-    encode_field(spec(Function::kTelemetryMotion).fields[0], servo.theta_rad, motion.data);
-    encode_field(spec(Function::kTelemetryMotion).fields[1], servo.omega_rad_s, motion.data);
+    encode_field(frame_spec(Function::kTelemetryMotion).fields[0], servo.theta_rad, motion.data);
+    encode_field(frame_spec(Function::kTelemetryMotion).fields[1], servo.omega_rad_s, motion.data);
     send(node, bus, motion);
     hal::CanFrame torque = frame_for(Function::kTelemetryTorque, node.node_id);
-    encode_field(spec(Function::kTelemetryTorque).fields[0], servo.sensor.tau_joint_Nm, torque.data);
-    encode_field(spec(Function::kTelemetryTorque).fields[1], servo.tau_motor_cmd_Nm, torque.data);
+    encode_field(frame_spec(Function::kTelemetryTorque).fields[0], servo.sensor.tau_joint_Nm,
+                 torque.data);
+    encode_field(frame_spec(Function::kTelemetryTorque).fields[1], servo.tau_motor_cmd_Nm,
+                 torque.data);
     send(node, bus, torque);
     hal::CanFrame state = frame_for(Function::kTelemetryState, node.node_id);
-    const FrameSpec st = spec(Function::kTelemetryState);
+    const FrameSpec& st = frame_spec(Function::kTelemetryState);
     encode_field(st.fields[0], servo.sensor.tau_sensor_V, state.data);
     encode_field(st.fields[1], static_cast<float>(servo.mode), state.data);
     encode_field(st.fields[2], joint_node_flags(servo), state.data);
@@ -188,7 +195,7 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
     send(node, bus, state);
   }
   if (due(node.heartbeat_rate_Hz, node.ticks_to_heartbeat)) {
-    const FrameSpec& hb = *find_frame(static_cast<std::uint8_t>(Function::kHeartbeat));
+    const FrameSpec& hb = frame_spec(Function::kHeartbeat);
     hal::CanFrame out = frame_for(Function::kHeartbeat, node.node_id);
     encode_field(hb.fields[0], static_cast<float>(servo.mode), out.data);
     encode_field(hb.fields[1], joint_node_flags(servo), out.data);

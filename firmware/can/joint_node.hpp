@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "firmware/biquad.hpp"
+#include "firmware/can/parameters.hpp"
 #include "firmware/servo.hpp"
 #include "hal/can.hpp"
 
@@ -47,12 +48,11 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
 void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus);
 
 // Parameter access (parameters.hpp); `value` in SI units.
-std::uint8_t joint_node_read_param(const JointNode& node, const Servo& servo,
-                                   std::uint16_t index, float& value);
-std::uint8_t joint_node_write_param(JointNode& node, Servo& servo, std::uint16_t index,
-                                    float value);
+ParamStatus joint_node_read_param(const JointNode& node, const Servo& servo, Param param,
+                                  float& value);
+ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param param, float value);
 
-// The heartbeat's and telemetry's flags byte.
+// The heartbeat's and telemetry's flags byte (StatusFlag bits).
 std::uint8_t joint_node_flags(const Servo& servo);
 
 }  // namespace jtf::can

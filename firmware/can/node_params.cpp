@@ -7,112 +7,146 @@
 namespace jtf::can {
 namespace {
 
-constexpr ParamSpec kQCoefficient{kQCoefficientBase, "q.coefficient", "", true};
+constexpr ParamSpec kQCoefficient{Param::kQCoefficients, "q.coefficient", "", true};
 
-float* q_coefficient(BiquadCascade& q, std::uint16_t index) {
-  const int k = index - kQCoefficientBase, section = k / 5, c = k % 5;
-  Biquad& b = q.section[section];
-  float* const coefficients[5] = {&b.b0, &b.B1, &b.B2, &b.A1, &b.A2};  // delta form
-  return coefficients[c];
-}
-
-bool is_q_coefficient(std::uint16_t index) {
-  return index >= kQCoefficientBase && index < kQCoefficientBase + 5 * kMaxBiquads;
+float* q_coefficient(BiquadCascade& q, const QCoefficientAt& at) {
+  Biquad& b = q.section[at.section];
+  switch (at.coefficient) {  // delta form
+    case QCoefficient::kB0: return &b.b0;
+    case QCoefficient::kB1: return &b.B1;
+    case QCoefficient::kB2: return &b.B2;
+    case QCoefficient::kA1: return &b.A1;
+    case QCoefficient::kA2: return &b.A2;
+  }
+  return &b.b0;
 }
 
 // A gain or limit: a copy of the config with one field changed, through servo_configure.
-float* config_field(ServoConfig& c, std::uint16_t index) {
-  switch (index) {
-    case 0: return &c.pid.kp;
-    case 1: return &c.pid.ki;
-    case 2: return &c.pid.kd;
-    case 3: return &c.pid.output_limit_Nm;
-    case 4: return &c.pid.integrator_limit_Nm;
-    case 5: return &c.limits.torque_limit_Nm;
-    case 6: return &c.limits.slew_limit_Nm_per_s;
-    case 7: return &c.supervisor.watchdog_timeout_s;
-    case 9: return &c.supervisor.damped_hold_kd;
-    case 12: return &c.sensor.sensor_gain_Nm_per_V;
+float* config_field(ServoConfig& c, Param p) {
+  switch (p) {
+    case Param::kPidKp: return &c.pid.kp;
+    case Param::kPidKi: return &c.pid.ki;
+    case Param::kPidKd: return &c.pid.kd;
+    case Param::kPidOutputLimit: return &c.pid.output_limit_Nm;
+    case Param::kPidIntegratorLimit: return &c.pid.integrator_limit_Nm;
+    case Param::kTorqueLimit: return &c.limits.torque_limit_Nm;
+    case Param::kSlewLimit: return &c.limits.slew_limit_Nm_per_s;
+    case Param::kWatchdogTimeout: return &c.supervisor.watchdog_timeout_s;
+    case Param::kDampedHoldKd: return &c.supervisor.damped_hold_kd;
+    case Param::kSensorGain: return &c.sensor.sensor_gain_Nm_per_V;
     default: return nullptr;
   }
 }
 
+float safe_reaction_value(SafeReaction r) {
+  return static_cast<float>(r == SafeReaction::kDampedHold ? SafeReactionValue::kDampedHold
+                                                           : SafeReactionValue::kTorqueOff);
+}
+
 }  // namespace
 
-const ParamSpec* find_param(std::uint16_t index) {
-  if (is_q_coefficient(index)) return &kQCoefficient;
-  for (const ParamSpec& p : kParams)
-    if (p.index == index) return &p;
+const ParamSpec* find_param(Param p) {
+  if (is_q_coefficient(p)) return &kQCoefficient;
+  for (const ParamSpec& spec : kParams)
+    if (spec.param == p) return &spec;
   return nullptr;
 }
 
-std::uint8_t joint_node_read_param(const JointNode& node, const Servo& servo,
-                                   std::uint16_t index, float& value) {
-  if (find_param(index) == nullptr) return static_cast<std::uint8_t>(ParamStatus::kUnknownIndex);
-  if (is_q_coefficient(index)) {
-    BiquadCascade q = node.pending_q;
-    value = *q_coefficient(q, index);
-    return 0;
-  }
-  ServoConfig c = servo.config;
-  if (float* field = config_field(c, index)) {
-    value = *field;
-    return 0;
-  }
-  switch (index) {
-    case 8: value = servo.config.supervisor.safe_reaction == SafeReaction::kDampedHold; break;
-    case 10: value = node.telemetry_rate_Hz; break;
-    case 11: value = node.heartbeat_rate_Hz; break;
-    case 13: value = servo.sensor.sensor_offset_Nm; break;
-    case 14: value = servo.config.rate_Hz; break;
-    case 15: value = node.node_id; break;
-    case 16: value = static_cast<float>(node.frames_accepted); break;
-    case 17: value = static_cast<float>(node.frames_rejected); break;
-    case 18: value = static_cast<float>(node.frames_other_nodes); break;
-    case 40: value = node.pending_q.gain; break;
-    case 41: value = static_cast<float>(node.pending_q.count); break;
-    case 42: value = 0.0f; break;
-    default: return static_cast<std::uint8_t>(ParamStatus::kUnknownIndex);
-  }
-  return 0;
+const char* to_string(Param p) {
+  const ParamSpec* spec = find_param(p);
+  return spec ? spec->name : "unknown";
 }
 
-std::uint8_t joint_node_write_param(JointNode& node, Servo& servo, std::uint16_t index,
-                                    float value) {
-  const ParamSpec* spec = find_param(index);
-  if (spec == nullptr) return static_cast<std::uint8_t>(ParamStatus::kUnknownIndex);
-  if (!spec->writable) return static_cast<std::uint8_t>(ParamStatus::kReadOnly);
-  if (!std::isfinite(value)) return static_cast<std::uint8_t>(ParamStatus::kBadValue);
-  const auto bad = static_cast<std::uint8_t>(ParamStatus::kBadValue);
-  if (is_q_coefficient(index)) {
-    *q_coefficient(node.pending_q, index) = value;
-    return 0;
+const char* to_string(QCoefficient c) {
+  switch (c) {
+    case QCoefficient::kB0: return "b0";
+    case QCoefficient::kB1: return "B1";
+    case QCoefficient::kB2: return "B2";
+    case QCoefficient::kA1: return "A1";
+    case QCoefficient::kA2: return "A2";
+  }
+  return "unknown";
+}
+
+ParamStatus joint_node_read_param(const JointNode& node, const Servo& servo, Param p,
+                                  float& value) {
+  if (find_param(p) == nullptr) return ParamStatus::kUnknownIndex;
+  QCoefficientAt at;
+  if (find_q_coefficient(p, at)) {
+    BiquadCascade q = node.pending_q;
+    value = *q_coefficient(q, at);
+    return ParamStatus::kOk;
   }
   ServoConfig c = servo.config;
-  if (float* field = config_field(c, index)) {
-    *field = value;
-    return servo_configure(servo, c).ok ? 0 : bad;
+  if (float* field = config_field(c, p)) {
+    value = *field;
+    return ParamStatus::kOk;
   }
-  switch (index) {
-    case 8:
-      if (value != 0.0f && value != 1.0f) return bad;
-      c.supervisor.safe_reaction = value == 1.0f ? SafeReaction::kDampedHold : SafeReaction::kTorqueOff;
-      return servo_configure(servo, c).ok ? 0 : bad;
-    case 10:
-    case 11:
-      if (!(value >= 0.0f && value <= 1000.0f && value <= servo.config.rate_Hz)) return bad;
-      (index == 10 ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
-      return 0;
-    case 40: node.pending_q.gain = value; return 0;
-    case 41:
+  switch (p) {
+    case Param::kSafeReaction:
+      value = safe_reaction_value(servo.config.supervisor.safe_reaction);
+      break;
+    case Param::kTelemetryRate: value = node.telemetry_rate_Hz; break;
+    case Param::kHeartbeatRate: value = node.heartbeat_rate_Hz; break;
+    case Param::kSensorOffset: value = servo.sensor.sensor_offset_Nm; break;
+    case Param::kServoRate: value = servo.config.rate_Hz; break;
+    case Param::kNodeId: value = node.node_id; break;
+    case Param::kFramesAccepted: value = static_cast<float>(node.frames_accepted); break;
+    case Param::kFramesRejected: value = static_cast<float>(node.frames_rejected); break;
+    case Param::kFramesOtherNodes: value = static_cast<float>(node.frames_other_nodes); break;
+    case Param::kQGain: value = node.pending_q.gain; break;
+    case Param::kQCount: value = static_cast<float>(node.pending_q.count); break;
+    case Param::kQCommit: value = 0.0f; break;
+    default: return ParamStatus::kUnknownIndex;
+  }
+  return ParamStatus::kOk;
+}
+
+ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float value) {
+  const ParamSpec* spec = find_param(p);
+  if (spec == nullptr) return ParamStatus::kUnknownIndex;
+  if (!spec->writable) return ParamStatus::kReadOnly;
+  if (!std::isfinite(value)) return ParamStatus::kBadValue;
+  const auto configured = [&](const ServoConfig& c) {
+    return servo_configure(servo, c).ok ? ParamStatus::kOk : ParamStatus::kBadValue;
+  };
+  QCoefficientAt at;
+  if (find_q_coefficient(p, at)) {
+    *q_coefficient(node.pending_q, at) = value;
+    return ParamStatus::kOk;
+  }
+  ServoConfig c = servo.config;
+  if (float* field = config_field(c, p)) {
+    *field = value;
+    return configured(c);
+  }
+  switch (p) {
+    case Param::kSafeReaction: {
+      const float torque_off = static_cast<float>(SafeReactionValue::kTorqueOff);
+      const float damped_hold = static_cast<float>(SafeReactionValue::kDampedHold);
+      if (value != torque_off && value != damped_hold) return ParamStatus::kBadValue;
+      c.supervisor.safe_reaction =
+          value == damped_hold ? SafeReaction::kDampedHold : SafeReaction::kTorqueOff;
+      return configured(c);
+    }
+    case Param::kTelemetryRate:
+    case Param::kHeartbeatRate:
+      if (!(value >= 0.0f && value <= 1000.0f && value <= servo.config.rate_Hz))
+        return ParamStatus::kBadValue;
+      (p == Param::kTelemetryRate ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
+      return ParamStatus::kOk;
+    case Param::kQGain: node.pending_q.gain = value; return ParamStatus::kOk;
+    case Param::kQCount:
       if (value != std::floor(value) || value < 0.0f || value > static_cast<float>(kMaxBiquads))
-        return bad;
+        return ParamStatus::kBadValue;
       node.pending_q.count = static_cast<int>(value);
-      return 0;
-    case 42:
-      if (value != 1.0f) return bad;
-      return servo_set_q_biquads(servo, node.pending_q) == CommandResult::kOk ? 0 : bad;
-    default: return static_cast<std::uint8_t>(ParamStatus::kUnknownIndex);
+      return ParamStatus::kOk;
+    case Param::kQCommit:
+      if (value != 1.0f) return ParamStatus::kBadValue;
+      return servo_set_q_biquads(servo, node.pending_q) == CommandResult::kOk
+                 ? ParamStatus::kOk
+                 : ParamStatus::kBadValue;
+    default: return ParamStatus::kUnknownIndex;
   }
 }
 

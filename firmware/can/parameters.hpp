@@ -5,58 +5,132 @@
 #pragma once
 #include <cstdint>
 
+#include "firmware/biquad.hpp"
+#include "firmware/can/protocol.hpp"
+
 namespace jtf::can {
 
-enum class ParamStatus : std::uint8_t {
-  kOk = 0,
-  kUnknownIndex = 1,
-  kBadValue = 2,
-  kReadOnly = 3,
-  kRefused = 4,     // not now (e.g. a rate change while enabled)
-  kSaveFailed = 5,
+// The parameters by their index on the wire (PARAM_READ / PARAM_WRITE / PARAM_ACK `index`). A
+// Param holds any 16-bit index: the ones named here, the Q coefficients (q_coefficient_param)
+// and indices the node does not know (answered with ParamStatus::kUnknownIndex).
+enum class Param : std::uint16_t {
+  kPidKp = 0,
+  kPidKi = 1,
+  kPidKd = 2,
+  kPidOutputLimit = 3,
+  kPidIntegratorLimit = 4,
+  kTorqueLimit = 5,
+  kSlewLimit = 6,
+  kWatchdogTimeout = 7,
+  kSafeReaction = 8,
+  kDampedHoldKd = 9,
+  kTelemetryRate = 10,
+  kHeartbeatRate = 11,
+  kSensorGain = 12,
+  kSensorOffset = 13,
+  kServoRate = 14,
+  kNodeId = 15,
+  kFramesAccepted = 16,
+  kFramesRejected = 17,
+  kFramesOtherNodes = 18,
+  kQCoefficients = 20,  // the first of 5 kMaxBiquads: see q_coefficient_param()
+  kQGain = 40,
+  kQCount = 41,
+  kQCommit = 42,
+  kSaveConfigAck = 0xFFFF,  // not a parameter: the index of the PARAM_ACK answering SAVE_CONFIG
 };
 
+constexpr std::uint16_t index_of(Param p) { return static_cast<std::uint16_t>(p); }
+
+// supervisor.safe_reaction's values (the float parameter holds the enumerator's value).
+enum class SafeReactionValue : std::uint8_t { kTorqueOff = 0, kDampedHold = 1 };
+
+// The delta-form coefficients of one Q section (firmware/biquad.hpp), in their order on the wire.
+enum class QCoefficient : std::uint8_t { kB0, kB1, kB2, kA1, kA2 };
+inline constexpr int kQCoefficientsPerSection = 5;
+
+// The Q-coefficient layout, defined here only: section s (0..kMaxBiquads-1), coefficient c at
+// kQCoefficients + 5 s + c.
+constexpr Param q_coefficient_param(int section, QCoefficient c) {
+  return static_cast<Param>(index_of(Param::kQCoefficients) + kQCoefficientsPerSection * section +
+                            static_cast<int>(c));
+}
+
+struct QCoefficientAt {
+  int section = 0;
+  QCoefficient coefficient = QCoefficient::kB0;
+};
+
+// Which section and coefficient `p` addresses (false when it is not a Q coefficient); the
+// inverse of q_coefficient_param, by it.
+constexpr bool find_q_coefficient(Param p, QCoefficientAt& at) {
+  for (int s = 0; s < kMaxBiquads; ++s)
+    for (int c = 0; c < kQCoefficientsPerSection; ++c)
+      if (q_coefficient_param(s, static_cast<QCoefficient>(c)) == p) {
+        at = {s, static_cast<QCoefficient>(c)};
+        return true;
+      }
+  return false;
+}
+constexpr bool is_q_coefficient(Param p) {
+  QCoefficientAt at;
+  return find_q_coefficient(p, at);
+}
+
 struct ParamSpec {
-  std::uint16_t index;
+  Param param;
   const char* name;
   const char* unit;
   bool writable;
 };
 
-// Indices 20..39: Q section s (0..3), delta-form coefficient c (b0 B1 B2 A1 A2, see
-// firmware/biquad.hpp) at 20 + 5 s + c.
-inline constexpr std::uint16_t kQCoefficientBase = 20;
-
 // clang-format off
 inline constexpr ParamSpec kParams[] = {
-  {0, "pid.kp", "N·m/rad", true},
-  {1, "pid.ki", "N·m/(rad s)", true},
-  {2, "pid.kd", "N·m s/rad", true},
-  {3, "pid.output_limit_Nm", "N·m", true},
-  {4, "pid.integrator_limit_Nm", "N·m", true},
-  {5, "limits.torque_limit_Nm", "N·m", true},
-  {6, "limits.slew_limit_Nm_per_s", "N·m/s", true},
-  {7, "supervisor.watchdog_timeout_s", "s", true},
-  {8, "supervisor.safe_reaction", "0 torque off, 1 damped hold", true},
-  {9, "supervisor.damped_hold_kd", "N·m s/rad", true},
-  {10, "telemetry_rate_Hz", "Hz", true},
-  {11, "heartbeat_rate_Hz", "Hz", true},
-  {12, "calibration.sensor_gain_Nm_per_V", "N·m/V", true},
-  {13, "calibration.sensor_offset_Nm", "N·m", false},
-  {14, "servo.rate_Hz", "Hz", false},
-  {15, "node_id", "", false},
-  {16, "node.frames_accepted", "frames", false},
-  {17, "node.frames_rejected", "frames", false},
-  {18, "node.frames_other_nodes", "frames", false},
-  {40, "q.gain", "", true},
-  {41, "q.count", "sections", true},
-  {42, "q.commit", "write 1", true},
+  {Param::kPidKp, "pid.kp", "N·m/rad", true},
+  {Param::kPidKi, "pid.ki", "N·m/(rad s)", true},
+  {Param::kPidKd, "pid.kd", "N·m s/rad", true},
+  {Param::kPidOutputLimit, "pid.output_limit_Nm", "N·m", true},
+  {Param::kPidIntegratorLimit, "pid.integrator_limit_Nm", "N·m", true},
+  {Param::kTorqueLimit, "limits.torque_limit_Nm", "N·m", true},
+  {Param::kSlewLimit, "limits.slew_limit_Nm_per_s", "N·m/s", true},
+  {Param::kWatchdogTimeout, "supervisor.watchdog_timeout_s", "s", true},
+  {Param::kSafeReaction, "supervisor.safe_reaction", "0 torque off, 1 damped hold", true},
+  {Param::kDampedHoldKd, "supervisor.damped_hold_kd", "N·m s/rad", true},
+  {Param::kTelemetryRate, "telemetry_rate_Hz", "Hz", true},
+  {Param::kHeartbeatRate, "heartbeat_rate_Hz", "Hz", true},
+  {Param::kSensorGain, "calibration.sensor_gain_Nm_per_V", "N·m/V", true},
+  {Param::kSensorOffset, "calibration.sensor_offset_Nm", "N·m", false},
+  {Param::kServoRate, "servo.rate_Hz", "Hz", false},
+  {Param::kNodeId, "node_id", "", false},
+  {Param::kFramesAccepted, "node.frames_accepted", "frames", false},
+  {Param::kFramesRejected, "node.frames_rejected", "frames", false},
+  {Param::kFramesOtherNodes, "node.frames_other_nodes", "frames", false},
+  {Param::kQGain, "q.gain", "", true},
+  {Param::kQCount, "q.count", "sections", true},
+  {Param::kQCommit, "q.commit", "write 1", true},
 };
 // clang-format on
 
 inline constexpr int kParamCount = static_cast<int>(sizeof(kParams) / sizeof(kParams[0]));
 
-// The spec for an index, or nullptr; Q coefficients (20..39) get a shared spec.
-const ParamSpec* find_param(std::uint16_t index);
+// The table names each parameter once, none of them inside the Q-coefficient range.
+constexpr bool params_well_formed() {
+  for (int i = 0; i < kParamCount; ++i) {
+    if (is_q_coefficient(kParams[i].param) || kParams[i].param == Param::kSaveConfigAck)
+      return false;
+    for (int j = i + 1; j < kParamCount; ++j)
+      if (kParams[i].param == kParams[j].param) return false;
+  }
+  return true;
+}
+static_assert(params_well_formed(), "kParams: a duplicate or a parameter among the Q coefficients");
+
+// The spec of a parameter, or nullptr; Q coefficients share one spec ("q.coefficient").
+const ParamSpec* find_param(Param p);
+
+// The parameter's name ("pid.kp"; "q.coefficient" for every Q coefficient), "unknown" if none.
+const char* to_string(Param p);
+// "b0", "B1", "B2", "A1", "A2".
+const char* to_string(QCoefficient c);
 
 }  // namespace jtf::can

@@ -26,6 +26,13 @@ T saturate(float x, float lo, float hi) {
   return static_cast<T>(r < lo ? lo : (r > hi ? hi : r));
 }
 
+template <class E, int N>
+const char* name_in(const ValueName (&names)[N], E value) {
+  const char* name =
+      value_name(FieldValues{ValueKind::kEnumerated, names, N}, static_cast<std::uint16_t>(value));
+  return name ? name : "unknown";
+}
+
 }  // namespace
 
 const FrameSpec* find_frame(std::uint8_t function) {
@@ -33,6 +40,37 @@ const FrameSpec* find_frame(std::uint8_t function) {
     if (static_cast<std::uint8_t>(f.function) == function) return &f;
   return nullptr;
 }
+
+const FrameSpec& frame_spec(Function f) { return *find_frame(static_cast<std::uint8_t>(f)); }
+
+const char* value_name(const FieldValues& values, std::uint16_t value) {
+  if (values.kind != ValueKind::kEnumerated && values.kind != ValueKind::kBits) return nullptr;
+  for (int i = 0; i < values.count; ++i)
+    if (values.names[i].value == value) return values.names[i].name;
+  return nullptr;
+}
+
+const char* to_string(Function f) {
+  const FrameSpec* spec = find_frame(static_cast<std::uint8_t>(f));
+  return spec ? spec->name : "unknown";
+}
+
+const char* to_string(FieldType t) {
+  switch (t) {
+    case FieldType::kU8: return "uint8";
+    case FieldType::kU16: return "uint16";
+    case FieldType::kI16: return "int16";
+    case FieldType::kU32: return "uint32";
+    case FieldType::kF32: return "float32";
+  }
+  return "unknown";
+}
+
+const char* to_string(ModeCommand c) { return name_in(kModeCommandNames, c); }
+const char* to_string(JtfCommand c) { return name_in(kJtfCommandNames, c); }
+const char* to_string(ParamStatus s) { return name_in(kParamStatusNames, s); }
+const char* to_string(ErrorReason r) { return name_in(kErrorReasonNames, r); }
+const char* to_string(StatusFlag f) { return name_in(kStatusFlagNames, f); }
 
 std::uint32_t raw_u32(const std::uint8_t* data, int offset) {
   return load<std::uint32_t>(data + offset);

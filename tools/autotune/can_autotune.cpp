@@ -1,121 +1,78 @@
 #include "tools/autotune/can_autotune.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
-#include <thread>
 
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
 #include "hal/linux/socketcan.hpp"
+#include "tools/can/bus_client.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {
 
 using namespace jtf::can;
-using Clock = std::chrono::steady_clock;
 
-const FieldSpec& field(Function f, int i) { return find_frame(static_cast<std::uint8_t>(f))->fields[i]; }
-
-// The robot-bus conversation with one joint.
+// The robot-bus conversation with one joint, through the bus client.
 class JointLink {
  public:
-  JointLink(const CanAutotuneOptions& o) : node_(o.node), timeout_s_(o.timeout_s) {
-    std::string error;
-    const hal::linux_can::CanFilter only_node{static_cast<std::uint32_t>(o.node), 0x3Fu};
-    if (!bus_.open(o.interface, &only_node, 1, error)) throw InputError("--can: " + error);
+  explicit JointLink(const CanAutotuneOptions& o)
+      : node_(static_cast<std::uint8_t>(o.node)),
+        timeout_(o.timeout_s),
+        bus_(open(o)),
+        client_(*bus_) {}
+  ~JointLink() {  // leave it disabled
+    try {
+      client_.set_mode(node_, ModeCommand::kDisable);
+    } catch (const BusError&) {
+    }
   }
-  ~JointLink() { command(Function::kSetMode, {0}); }  // leave it disabled
 
-  void command(Function f, std::initializer_list<std::uint8_t> bytes) {
-    hal::CanFrame frame = frame_for(f);
-    std::copy(bytes.begin(), bytes.end(), frame.data);
-    bus_.send(frame);
+  BusClient& client() { return client_; }
+  std::uint8_t node() const { return node_; }
+  float write(Param p, float value) {
+    return checked(client_.write_param(node_, p, value, timeout_));
   }
-  void position(float theta) {
-    hal::CanFrame frame = frame_for(Function::kPositionSetpoint);
-    encode_field(field(Function::kPositionSetpoint, 0), theta, frame.data);
-    bus_.send(frame);
-  }
-  float write(std::uint16_t index, float value) { return transact(Function::kParamWrite, index, value); }
-  float read(std::uint16_t index) { return transact(Function::kParamRead, index, 0.0f); }
+  float read(Param p) { return checked(client_.read_param(node_, p, timeout_)); }
 
-  // `seconds` of telemetry: theta from TELEMETRY_MOTION, tau_J from the TELEMETRY_TORQUE that
-  // follows it; t from the sample count at the telemetry rate.
+  // `seconds` of telemetry: theta and tau_J of each telemetry set; t from the sample count at
+  // the telemetry rate.
   ident::RunSeries record(double seconds, double rate_Hz, const std::string& name) {
-    drain();
     ident::RunSeries run;
     run.name = name;
     const std::size_t samples = static_cast<std::size_t>(seconds * rate_Hz);
-    bool have_theta = false;
-    double theta = 0.0;
-    auto last_frame = Clock::now();
-    hal::CanFrame in;
-    while (run.t.size() < samples) {
-      if (bus_.receive(in) != hal::CanStatus::kOk) {
-        if (Clock::now() - last_frame > std::chrono::duration<double>(timeout_s_))
-          throw InputError("node " + std::to_string(node_) + ": telemetry stopped while recording " + name);
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        continue;
-      }
-      last_frame = Clock::now();
-      const auto f = static_cast<Function>(function_of(in.id));
-      if (f == Function::kTelemetryMotion && in.dlc == 8) {
-        theta = decode_field(field(f, 0), in.data);
-        have_theta = true;
-      } else if (f == Function::kTelemetryTorque && in.dlc == 8 && have_theta) {
-        run.t.push_back(static_cast<double>(run.t.size()) / rate_Hz);
-        run.theta_ref.push_back(0.0);
-        run.theta.push_back(theta);
-        run.tau_joint.push_back(decode_field(field(f, 0), in.data));
-        have_theta = false;
-      }
+    const std::vector<TelemetryRecord> records =
+        client_.collect_telemetry(node_, samples, timeout_);
+    if (records.size() < samples)
+      throw InputError("node " + std::to_string(node_) + ": telemetry stopped while recording " +
+                       name);
+    for (const TelemetryRecord& r : records) {
+      run.t.push_back(static_cast<double>(run.t.size()) / rate_Hz);
+      run.theta_ref.push_back(0.0);
+      run.theta.push_back(r.motion.theta_rad);
+      run.tau_joint.push_back(r.torque.tau_joint_Nm);
     }
     return run;
   }
 
  private:
-  hal::CanFrame frame_for(Function f) const {
-    hal::CanFrame frame;
-    frame.id = can_id(f, static_cast<std::uint8_t>(node_));
-    frame.dlc = find_frame(static_cast<std::uint8_t>(f))->length;
-    return frame;
-  }
-  void drain() {
-    hal::CanFrame in;
-    while (bus_.receive(in) == hal::CanStatus::kOk) {
+  static std::unique_ptr<hal::linux_can::SocketCan> open(const CanAutotuneOptions& o) {
+    try {
+      return open_socketcan(o.interface, {static_cast<std::uint8_t>(o.node)});
+    } catch (const BusError& e) {
+      throw InputError(std::string("--can: ") + e.what());
     }
   }
-  float transact(Function f, std::uint16_t index, float value) {
-    drain();
-    hal::CanFrame frame = frame_for(f);
-    encode_field(field(f, 0), index, frame.data);
-    if (f == Function::kParamWrite) encode_field(field(f, 1), value, frame.data);
-    bus_.send(frame);
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s_);
-    hal::CanFrame in;
-    while (Clock::now() < deadline) {
-      if (bus_.receive(in) != hal::CanStatus::kOk) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        continue;
-      }
-      if (static_cast<Function>(function_of(in.id)) != Function::kParamAck || in.dlc != 7 ||
-          static_cast<std::uint16_t>(decode_field(field(Function::kParamAck, 0), in.data)) != index)
-        continue;
-      const int status = static_cast<int>(decode_field(field(Function::kParamAck, 1), in.data));
-      if (status != 0)
-        throw InputError("node " + std::to_string(node_) + " refused parameter " +
-                         std::to_string(index) + " (status " + std::to_string(status) + ")");
-      return decode_field(field(Function::kParamAck, 2), in.data);
-    }
-    throw InputError("node " + std::to_string(node_) + " did not answer (parameter " +
-                     std::to_string(index) + ")");
+  static float checked(const ParamReply& reply) {
+    if (!reply.ok()) throw InputError(describe(reply));
+    return reply.value;
   }
 
-  hal::linux_can::SocketCan bus_;
-  int node_;
-  double timeout_s_;
+  std::uint8_t node_;
+  Seconds timeout_;
+  std::unique_ptr<hal::linux_can::SocketCan> bus_;
+  BusClient client_;
 };
 
 double rms_about_mean(const std::vector<double>& x) {
@@ -125,17 +82,19 @@ double rms_about_mean(const std::vector<double>& x) {
   return x.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(x.size()));
 }
 
-// Q in force on the joint: pending cascade (indices parameters.hpp), then q.commit.
+// Q in force on the joint: the pending cascade (parameters.hpp), then q.commit.
 void write_q(JointLink& link, const BiquadCascade& q) {
   for (int s = 0; s < q.count; ++s) {
     const Biquad& b = q.section[s];
-    const float values[5] = {b.b0, b.B1, b.B2, b.A1, b.A2};
-    for (int c = 0; c < 5; ++c)
-      link.write(static_cast<std::uint16_t>(kQCoefficientBase + 5 * s + c), values[c]);
+    link.write(q_coefficient_param(s, QCoefficient::kB0), b.b0);
+    link.write(q_coefficient_param(s, QCoefficient::kB1), b.B1);
+    link.write(q_coefficient_param(s, QCoefficient::kB2), b.B2);
+    link.write(q_coefficient_param(s, QCoefficient::kA1), b.A1);
+    link.write(q_coefficient_param(s, QCoefficient::kA2), b.A2);
   }
-  link.write(40, q.gain);
-  link.write(41, static_cast<float>(q.count));
-  link.write(42, 1.0f);
+  link.write(Param::kQGain, q.gain);
+  link.write(Param::kQCount, static_cast<float>(q.count));
+  link.write(Param::kQCommit, 1.0f);
 }
 
 }  // namespace
@@ -143,13 +102,15 @@ void write_q(JointLink& link, const BiquadCascade& q) {
 CanAutotuneResult autotune_over_can(const CanAutotuneOptions& o) {
   CanAutotuneResult r;
   JointLink link(o);
-  const double servo_rate = link.read(14);
-  r.telemetry_rate_Hz = link.write(10, static_cast<float>(std::fmin(1000.0, servo_rate)));
+  const double servo_rate = link.read(Param::kServoRate);
+  r.telemetry_rate_Hz =
+      link.write(Param::kTelemetryRate, static_cast<float>(std::fmin(1000.0, servo_rate)));
   // Hold where the joint is, in position mode, JTF on (Q itself decides).
-  link.command(Function::kClearFaults, {});
-  link.command(Function::kJtf, {1});
-  link.command(Function::kSetMode, {3});
-  link.command(Function::kSetMode, {1});
+  BusClient& bus = link.client();
+  bus.clear_faults(link.node());
+  bus.jtf(link.node(), true);
+  bus.set_mode(link.node(), ModeCommand::kSelectPosition);
+  bus.set_mode(link.node(), ModeCommand::kEnable);
   BiquadCascade q0;  // Q = 0: no section, gain 0
   write_q(link, q0);
   const ident::RunSeries run0 = link.record(o.seconds, r.telemetry_rate_Hz, "Q = 0 run");

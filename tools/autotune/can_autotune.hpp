@@ -29,7 +29,8 @@ struct CanAutotuneResult {
 };
 
 // Throws InputError when the joint does not answer, refuses a parameter or the data cannot be
-// identified; the joint is disabled again on the way out.
+// identified (can::BusError when the bus will not take a frame); the joint is disabled again
+// on the way out. The conversation goes through the bus client, tools/can/bus_client.hpp.
 CanAutotuneResult autotune_over_can(const CanAutotuneOptions& options);
 std::string can_autotune_json(const CanAutotuneResult& result);
 

@@ -4,6 +4,12 @@ target_link_libraries(jtf_can_tools PUBLIC jtf_can)
 target_include_directories(jtf_can_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_can_tools PRIVATE jtf_host_flags)
 
+# The host's client of the robot bus (jointctl, jtf autotune --can, the arm): commands, parameter
+# transactions with a deadline, decoded telemetry; over any hal::CanBus, SocketCAN to open one.
+add_library(jtf_can_client STATIC bus_client.cpp)
+target_link_libraries(jtf_can_client PUBLIC jtf_can_tools jtf_hal_linux)
+target_link_libraries(jtf_can_client PRIVATE jtf_host_flags)
+
 # What the protocol tests link: the node, the in-process bus, the sim joint, the text forms.
 add_library(jtf_can_sim INTERFACE)
 target_link_libraries(jtf_can_sim INTERFACE jtf_can_tools jtf_hal_loopback jtf_closed_loop)

@@ -1,10 +1,13 @@
 #include "tools/can/can_text.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <sstream>
+#include <vector>
 
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
+#include "firmware/faults.hpp"
 
 namespace jtf::can {
 namespace {
@@ -16,17 +19,6 @@ int bits_of(FieldType t) {
     case FieldType::kU32: case FieldType::kF32: return 32;
   }
   return 0;
-}
-
-const char* type_name(FieldType t) {
-  switch (t) {
-    case FieldType::kU8: return "uint8";
-    case FieldType::kU16: return "uint16";
-    case FieldType::kI16: return "int16";
-    case FieldType::kU32: return "uint32";
-    case FieldType::kF32: return "float32";
-  }
-  return "?";
 }
 
 std::string g(double v) {
@@ -49,12 +41,80 @@ std::string ascii(const char* unit) {
   return out;
 }
 
+int bit_of(std::uint16_t mask) {
+  int b = 0;
+  while (b < 16 && (mask >> b) != 1u) ++b;
+  return b;
+}
+
+// The fault codes of firmware/faults.hpp: its single bits that fault_name() knows.
+std::vector<ValueName> fault_codes() {
+  std::vector<ValueName> out;
+  for (int b = 0; b < 16; ++b) {
+    const auto code = static_cast<std::uint16_t>(1u << b);
+    const char* name = fault_name(code);
+    if (std::strcmp(name, fault_name(0xFFFFu)) != 0) out.push_back({code, name});  // not "unknown"
+  }
+  return out;
+}
+
+// A field's values as (value, name) pairs, for VAL_ lines: enumerations and fault codes.
+std::vector<ValueName> value_list(const FieldValues& v) {
+  std::vector<ValueName> out;
+  if (v.kind == ValueKind::kEnumerated) out.assign(v.names, v.names + v.count);
+  if (v.kind == ValueKind::kFaultCode) {
+    out.push_back({kFaultNone, fault_name(kFaultNone)});
+    for (const ValueName& f : fault_codes()) out.push_back(f);
+  }
+  return out;
+}
+
+std::string values_text(const FieldValues& v) {
+  std::ostringstream out;
+  const auto bit_list = [&](const std::vector<ValueName>& names) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      out << (i ? ", " : "") << "bit " << bit_of(names[i].value) << " " << names[i].name;
+  };
+  switch (v.kind) {
+    case ValueKind::kNone: break;
+    case ValueKind::kEnumerated:
+    case ValueKind::kFaultCode: {
+      const std::vector<ValueName> names = value_list(v);
+      for (std::size_t i = 0; i < names.size(); ++i)
+        out << (i ? ", " : "") << names[i].value << " " << names[i].name;
+      if (v.kind == ValueKind::kFaultCode) out << " (the lowest set fault bit)";
+      break;
+    }
+    case ValueKind::kBits: bit_list({v.names, v.names + v.count}); break;
+    case ValueKind::kFaultBits: bit_list(fault_codes()); break;
+  }
+  return out.str();
+}
+
 }  // namespace
+
+std::string param_name(Param p) {
+  QCoefficientAt at;
+  if (find_q_coefficient(p, at))
+    return "q.section[" + std::to_string(at.section) + "]." + to_string(at.coefficient);
+  return to_string(p);
+}
+
+std::optional<Param> param_by_name(const std::string& name) {
+  for (const ParamSpec& p : kParams)
+    if (name == p.name) return p.param;
+  for (int s = 0; s < kMaxBiquads; ++s)
+    for (int c = 0; c < kQCoefficientsPerSection; ++c) {
+      const Param p = q_coefficient_param(s, static_cast<QCoefficient>(c));
+      if (name == param_name(p)) return p;
+    }
+  return std::nullopt;
+}
 
 std::string dbc_text(std::uint8_t node) {
   std::ostringstream out;
   out << "VERSION \"jtf robot bus, node " << int(node) << "\"\n\nNS_ :\n\nBS_:\n\nBU_: HOST JOINT\n";
-  std::ostringstream floats;
+  std::ostringstream floats, values;
   for (const FrameSpec& f : kFrames) {
     const std::uint32_t id = can_id(f.function, node);
     out << "\nBO_ " << id << " " << f.name << ": " << int(f.length) << " "
@@ -66,9 +126,14 @@ std::string dbc_text(std::uint8_t node) {
           << (is_signed ? "-" : "+") << " (" << g(s.scale) << ",0) [" << g(s.min) << "|"
           << g(s.max) << "] \"" << ascii(s.unit) << "\" " << (f.to_joint ? "JOINT" : "HOST") << "\n";
       if (s.type == FieldType::kF32) floats << "SIG_VALTYPE_ " << id << " " << s.name << " : 1;\n";
+      const std::vector<ValueName> names = value_list(s.values);
+      if (names.empty()) continue;
+      values << "VAL_ " << id << " " << s.name;
+      for (const ValueName& v : names) values << " " << v.value << " \"" << v.name << "\"";
+      values << " ;\n";
     }
   }
-  out << "\n" << floats.str();
+  out << "\n" << values.str() << "\n" << floats.str();
   return out.str();
 }
 
@@ -83,12 +148,18 @@ std::string markdown_frame_table() {
         << " | " << int(f.length) << " | ";
     for (int i = 0; i < f.field_count; ++i) {
       const FieldSpec& s = f.fields[i];
-      out << (i ? "; " : "") << int(s.offset) << ": " << s.name << " " << type_name(s.type);
+      out << (i ? "; " : "") << int(s.offset) << ": " << s.name << " " << to_string(s.type);
       if (s.scale != 1.0f) out << " x " << g(s.scale);
       if (s.unit[0] != '\0') out << " [" << s.unit << "]";
     }
     out << (f.field_count == 0 ? "(none)" : "") << " |\n";
   }
+  out << "\n| field | values |\n| --- | --- |\n";
+  for (const FrameSpec& f : kFrames)
+    for (int i = 0; i < f.field_count; ++i)
+      if (f.fields[i].values.kind != ValueKind::kNone)
+        out << "| " << f.name << "." << f.fields[i].name << " | " << values_text(f.fields[i].values)
+            << " |\n";
   return out.str();
 }
 
@@ -96,10 +167,16 @@ std::string markdown_param_table() {
   std::ostringstream out;
   out << "| index | name | unit | writable |\n| --- | --- | --- | --- |\n";
   for (const ParamSpec& p : kParams)
-    out << "| " << p.index << " | " << p.name << " | " << p.unit << " | "
+    out << "| " << index_of(p.param) << " | " << p.name << " | " << p.unit << " | "
         << (p.writable ? "yes" : "no") << " |\n";
-  out << "| 20 + 5 s + c | q.section[s].{b0,B1,B2,A1,A2} delta form (s = 0..3, c = 0..4), "
-         "pending until q.commit | | yes |\n";
+  // The Q-coefficient rows, by the layout of q_coefficient_param().
+  const int base = index_of(q_coefficient_param(0, QCoefficient::kB0));
+  const int per_section = index_of(q_coefficient_param(1, QCoefficient::kB0)) - base;
+  out << "| " << base << " + " << per_section << " s + c | q.section[s].{";
+  for (int c = 0; c < kQCoefficientsPerSection; ++c)
+    out << (c ? "," : "") << to_string(static_cast<QCoefficient>(c));
+  out << "} delta form (s = 0.." << kMaxBiquads - 1 << ", c = 0.." << kQCoefficientsPerSection - 1
+      << "), pending until " << to_string(Param::kQCommit) << " | | yes |\n";
   return out.str();
 }
 

@@ -5,81 +5,39 @@
 // Exit codes: 0 ok, 1 the joint refused or did not answer, 2 bad input.
 #include <CLI/CLI.hpp>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <iostream>
-#include <thread>
 
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
 #include "hal/linux/socketcan.hpp"
+#include "tools/can/bus_client.hpp"
 #include "tools/can/can_text.hpp"
 
 namespace {
 
 using namespace jtf;
 using namespace jtf::can;
-using Clock = std::chrono::steady_clock;
 
-hal::CanFrame command_frame(Function f, int node) {
-  hal::CanFrame frame;
-  frame.id = can_id(f, static_cast<std::uint8_t>(node));
-  frame.dlc = find_frame(static_cast<std::uint8_t>(f))->length;
-  return frame;
+// 0 when `function`'s command was not refused within the window, 1 when it was.
+int refused(BusClient& client, std::uint8_t node, Function function, Seconds window) {
+  const std::optional<ErrorReport> e = client.refusal(node, function, window);
+  if (!e) return 0;
+  std::cerr << "refused: node " << int(node) << " rejected " << to_string(function) << ": "
+            << to_string(e->reason) << " (ERROR reason " << int(e->reason) << ", error_count "
+            << e->error_count << ")\n";
+  return 1;
 }
 
-const FieldSpec& field(Function f, int i) { return find_frame(static_cast<std::uint8_t>(f))->fields[i]; }
-
-int param_by_name(const std::string& name) {
-  for (const ParamSpec& p : kParams)
-    if (name == p.name) return p.index;
-  static const char* const kCoefficients[5] = {"b0", "B1", "B2", "A1", "A2"};  // delta form
-  for (int s = 0; s < 4; ++s)
-    for (int c = 0; c < 5; ++c)
-      if (name == "q.section[" + std::to_string(s) + "]." + kCoefficients[c])
-        return kQCoefficientBase + 5 * s + c;
-  return -1;
-}
-
-// Sends `frame` and waits (bounded) for a reply from the node: a PARAM_ACK for `index` or an
-// ERROR. Returns 0 ok, 1 refused / no answer.
-int send_and_wait(hal::linux_can::SocketCan& bus, const hal::CanFrame& frame, int node,
-                  bool want_ack, int index, double timeout_s) {
-  if (bus.send(frame) != hal::CanStatus::kOk) {
-    std::cerr << "error: send failed\n";
+// Prints the value in force and returns 0, or the failure and 1.
+int answered(const ParamReply& reply) {
+  if (!reply.ok()) {
+    std::cerr << "error: " << describe(reply) << "\n";
     return 1;
   }
-  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-  hal::CanFrame in;
-  while (Clock::now() < deadline) {
-    if (bus.receive(in) != hal::CanStatus::kOk) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      continue;
-    }
-    if (node_of(in.id) != node) continue;
-    const auto function = static_cast<Function>(function_of(in.id));
-    if (function == Function::kError && in.dlc == 4) {
-      std::cerr << "refused: " << describe_frame(in) << "\n";
-      return 1;
-    }
-    if (want_ack && function == Function::kParamAck && in.dlc == 7 &&
-        static_cast<int>(decode_field(field(Function::kParamAck, 0), in.data)) == index) {
-      const int status = static_cast<int>(decode_field(field(Function::kParamAck, 1), in.data));
-      const float value = decode_field(field(Function::kParamAck, 2), in.data);
-      if (status != 0) {
-        std::cerr << "refused: status " << status << " (see docs/can-protocol.md)\n";
-        return 1;
-      }
-      std::cout << value << "\n";
-      return 0;
-    }
-  }
-  if (want_ack) {
-    std::cerr << "error: no answer from node " << node << " within " << timeout_s << " s\n";
-    return 1;
-  }
-  return 0;  // commands without an answer: silence means accepted
+  std::cout << reply.value << "\n";  // save: 0
+  return 0;
 }
 
 }  // namespace
@@ -139,10 +97,10 @@ int main(int argc, char** argv) {
     std::cout << markdown_frame_table() << "\n" << markdown_param_table();
     return 0;
   }
-  int index = -1;
+  std::optional<Param> param;
   if (*get || *set) {
-    index = param_by_name(name);
-    if (index < 0) {
+    param = param_by_name(name);
+    if (!param) {
       std::cerr << "error: unknown parameter '" << name << "' (jointctl doc lists them)\n";
       return 2;
     }
@@ -152,54 +110,48 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  hal::linux_can::SocketCan bus;
-  std::string error;
-  const hal::linux_can::CanFilter only_node{static_cast<std::uint32_t>(node), 0x3Fu};
-  if (!bus.open(interface, &only_node, 1, error)) {
-    std::cerr << "error: " << error << "\n";
+  const auto id = static_cast<std::uint8_t>(node);
+  std::unique_ptr<hal::linux_can::SocketCan> bus;
+  try {
+    bus = open_socketcan(interface, {id});
+  } catch (const BusError& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
-  hal::CanFrame frame;
-  if (*enable || *disable) {
-    frame = command_frame(Function::kSetMode, node);
-    frame.data[0] = *enable ? 1 : 0;
-  } else if (*pos) {
-    frame = command_frame(Function::kPositionSetpoint, node);
-    encode_field(field(Function::kPositionSetpoint, 0), static_cast<float>(value), frame.data);
-    encode_field(field(Function::kPositionSetpoint, 1), static_cast<float>(vel), frame.data);
-    encode_field(field(Function::kPositionSetpoint, 2), static_cast<float>(tau_ff), frame.data);
-  } else if (*torque) {
-    hal::CanFrame mode = command_frame(Function::kSetMode, node);
-    mode.data[0] = 2;  // select torque mode
-    if (send_and_wait(bus, mode, node, false, 0, 0.05) != 0) return 1;
-    frame = command_frame(Function::kTorqueSetpoint, node);
-    encode_field(field(Function::kTorqueSetpoint, 0), static_cast<float>(value), frame.data);
-  } else if (*jtf_cmd) {
-    frame = command_frame(Function::kJtf, node);
-    frame.data[0] = on_off == "on" ? 1 : 0;
-  } else if (*clear) {
-    frame = command_frame(Function::kClearFaults, node);
-  } else if (*get) {
-    frame = command_frame(Function::kParamRead, node);
-    encode_field(field(Function::kParamRead, 0), static_cast<float>(index), frame.data);
-    return send_and_wait(bus, frame, node, true, index, timeout_s);
-  } else if (*set) {
-    frame = command_frame(Function::kParamWrite, node);
-    encode_field(field(Function::kParamWrite, 0), static_cast<float>(index), frame.data);
-    encode_field(field(Function::kParamWrite, 1), static_cast<float>(value), frame.data);
-    return send_and_wait(bus, frame, node, true, index, timeout_s);
-  } else if (*save) {
-    frame = command_frame(Function::kSaveConfig, node);
-    std::memcpy(frame.data, &kSaveMagic, 4);
-    return send_and_wait(bus, frame, node, true, 0xFFFF, timeout_s);
-  } else if (*monitor) {
-    const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    hal::CanFrame in;
-    while (seconds <= 0 || Clock::now() < end) {
-      if (bus.receive(in) == hal::CanStatus::kOk) std::cout << describe_frame(in) << std::endl;
-      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  BusClient client(*bus);
+  const Seconds answer(timeout_s), refusal_window(std::min(timeout_s, 0.05));
+  try {
+    if (*get) return answered(client.read_param(id, *param, answer));
+    if (*set) return answered(client.write_param(id, *param, static_cast<float>(value), answer));
+    if (*save) return answered(client.save_config(id, answer));
+    if (*monitor) {
+      client.on_message(
+          [](const Message& m) { std::cout << describe_frame(m.frame) << std::endl; });
+      client.wait_for([](const Message&) { return false; }, Seconds(seconds > 0 ? seconds : 1e9));
+      return 0;
     }
-    return 0;
+    Function sent = Function::kSetMode;
+    if (*enable || *disable) {
+      client.set_mode(id, *enable ? ModeCommand::kEnable : ModeCommand::kDisable);
+    } else if (*pos) {
+      sent = Function::kPositionSetpoint;
+      client.position(id, static_cast<float>(value), static_cast<float>(vel),
+                      static_cast<float>(tau_ff));
+    } else if (*torque) {
+      client.set_mode(id, ModeCommand::kSelectTorque);
+      if (refused(client, id, Function::kSetMode, Seconds(0.05)) != 0) return 1;
+      sent = Function::kTorqueSetpoint;
+      client.torque(id, static_cast<float>(value));
+    } else if (*jtf_cmd) {
+      sent = Function::kJtf;
+      client.jtf(id, on_off == "on");
+    } else if (*clear) {
+      sent = Function::kClearFaults;
+      client.clear_faults(id);
+    }
+    return refused(client, id, sent, refusal_window);  // silence means accepted
+  } catch (const BusError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   }
-  return send_and_wait(bus, frame, node, false, 0, std::min(timeout_s, 0.05));
 }
