@@ -1,23 +1,28 @@
 // Fault bits latched by the supervisor. A fault stays set until servo_clear_faults(), and
-// re-latches on the next tick if its cause is still there.
+// re-latches on the next tick if its cause is still there. The latched set is a FaultBits value
+// (one bit per Fault, as sent in TELEMETRY_STATE and HEARTBEAT); common/enum_bits.hpp gives
+// bit(), has() and lowest_bit().
 #pragma once
 #include <cstdint>
 
+#include "common/enum_bits.hpp"
+
 namespace jtf {
 
-enum Fault : std::uint16_t {
-  kFaultNone = 0,
-  kFaultAdcRail = 1u << 0,        // bridge ADC at a rail: open bridge or saturated in-amp
-  kFaultOverload = 1u << 1,       // |tau_J| above the overload limit
-  kFaultTorqueRate = 1u << 2,     // |d tau_J / dt| implausibly high (broken wire, glitch)
-  kFaultWatchdog = 1u << 3,       // no setpoint within the watchdog timeout
+enum class Fault : std::uint16_t {
+  kNone = 0,
+  kAdcRail = 1u << 0,     // bridge ADC at a rail: open bridge or saturated in-amp
+  kOverload = 1u << 1,    // |tau_J| above the overload limit
+  kTorqueRate = 1u << 2,  // |d tau_J / dt| implausibly high (broken wire, glitch)
+  kWatchdog = 1u << 3,    // no setpoint within the watchdog timeout
 };
 
-// The lowest set bit names the first fault to report; 0 when none.
-constexpr std::uint16_t fault_code(std::uint16_t fault_bits) {
-  return static_cast<std::uint16_t>(fault_bits & (~fault_bits + 1u));
-}
+using FaultBits = std::uint16_t;
 
-const char* fault_name(std::uint16_t fault_code);
+// The fault to report first: the lowest set bit; Fault::kNone when healthy.
+constexpr Fault fault_code(FaultBits fault_bits) { return lowest_bit<Fault>(fault_bits); }
+
+// "none", "adc_rail", "overload", "torque_rate", "watchdog" (the names of docs/config.md).
+const char* to_string(Fault fault);
 
 }  // namespace jtf

@@ -5,6 +5,7 @@
 
 #include "firmware/biquad.hpp"
 #include "firmware/config.hpp"
+#include "firmware/faults.hpp"
 #include "firmware/config_check.hpp"
 #include "firmware/pid.hpp"
 #include "firmware/torque_sensor.hpp"
@@ -58,7 +59,7 @@ struct Servo {
   float u_Nm = 0.0f;               // position loop (or torque setpoint) output
   float tau_motor_cmd_Nm = 0.0f;   // tau_Md after limits, sent to the motor
 
-  std::uint16_t faults = 0;        // latched fault bits (faults.hpp)
+  FaultBits faults = 0;            // latched fault bits (faults.hpp)
   std::uint32_t ticks = 0;
   std::uint32_t ticks_since_setpoint = 0;
 };

@@ -37,15 +37,15 @@ const char* to_string(CommandResult result) {
   return "unknown";
 }
 
-const char* fault_name(std::uint16_t code) {
-  switch (code) {
-    case kFaultNone: return "none";
-    case kFaultAdcRail: return "adc_rail";
-    case kFaultOverload: return "overload";
-    case kFaultTorqueRate: return "torque_rate";
-    case kFaultWatchdog: return "watchdog";
-    default: return "unknown";
+const char* to_string(Fault fault) {
+  switch (fault) {
+    case Fault::kNone: return "none";
+    case Fault::kAdcRail: return "adc_rail";
+    case Fault::kOverload: return "overload";
+    case Fault::kTorqueRate: return "torque_rate";
+    case Fault::kWatchdog: return "watchdog";
   }
+  return "unknown";
 }
 
 ConfigStatus servo_init(Servo& s, const ServoConfig& config) {
@@ -104,7 +104,7 @@ CommandResult servo_set_mode(Servo& s, Mode mode) {
     return CommandResult::kOk;
   }
   if (mode != Mode::kTorque && mode != Mode::kPosition) return CommandResult::kOutOfRange;
-  if (s.faults != kFaultNone) return CommandResult::kFaulted;
+  if (s.faults != 0) return CommandResult::kFaulted;
   if (!torque_sensor_zeroed(s.sensor)) return CommandResult::kNotReady;
   if (mode == s.mode) return CommandResult::kOk;
 
@@ -155,7 +155,7 @@ CommandResult servo_set_jtf(Servo& s, bool enabled) {
 
 void servo_clear_faults(Servo& s) {
   // A latched fault has already disabled the servo; a healthy one keeps running.
-  s.faults = kFaultNone;
+  s.faults = 0;
 }
 
 }  // namespace jtf

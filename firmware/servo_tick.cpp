@@ -38,7 +38,7 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
   ++s.ticks;
 
   // 1-3. Bridge ADC -> tau_S -> tau_J = alpha tau_S + beta (eq. 12), with the sensor faults.
-  std::uint16_t new_faults =
+  FaultBits new_faults =
       torque_sensor_update(c.sensor, c.rate_Hz, s.sensor, hal.bridge_adc.read_counts());
   const float tau_joint_Nm = s.sensor.tau_joint_Nm;
 
@@ -50,11 +50,11 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
     ++s.ticks_since_setpoint;
     const float silent_s = static_cast<float>(s.ticks_since_setpoint) * s.dt_s;
     if (c.supervisor.watchdog_timeout_s > 0.0f && silent_s > c.supervisor.watchdog_timeout_s)
-      new_faults |= kFaultWatchdog;
+      new_faults |= bit(Fault::kWatchdog);
   }
 
   // Supervisor: any fault latches and disables the servo until cleared.
-  if (new_faults != kFaultNone) {
+  if (new_faults != 0) {
     s.faults |= new_faults;
     s.mode = Mode::kDisabled;
   }
@@ -85,7 +85,7 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
   //    reaction instead.
   float tau_Md = 0.0f;
   bool bypass_slew = false;
-  if (s.faults != kFaultNone) {
+  if (s.faults != 0) {
     if (c.supervisor.safe_reaction == SafeReaction::kDampedHold)
       tau_Md = -c.supervisor.damped_hold_kd * s.omega_rad_s;
     else

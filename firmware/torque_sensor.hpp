@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "firmware/config.hpp"
+#include "firmware/faults.hpp"
 
 namespace jtf {
 
@@ -26,8 +27,8 @@ inline bool torque_sensor_zeroed(const TorqueSensorState& state) {
 }
 
 // One ADC sample. Updates tau_S, tau_J and returns the fault bits it detected this sample
-// (kFaultAdcRail, kFaultOverload, kFaultTorqueRate; 0 when healthy).
-std::uint16_t torque_sensor_update(const TorqueSensorConfig& config, float rate_Hz,
+// (Fault::kAdcRail, kOverload, kTorqueRate bits; 0 when healthy).
+FaultBits torque_sensor_update(const TorqueSensorConfig& config, float rate_Hz,
                                    TorqueSensorState& state, std::int32_t adc_counts);
 
 }  // namespace jtf

@@ -241,11 +241,11 @@ TEST(CanProtocol, WatchdogLatchesUntilClearFaults) {
   rig.tick(499);
   EXPECT_EQ(rig.joint.servo.faults, 0);
   rig.tick(2);  // 50 ms of silence
-  EXPECT_EQ(fault_code(rig.joint.servo.faults), kFaultWatchdog);
+  EXPECT_EQ(fault_code(rig.joint.servo.faults), Fault::kWatchdog);
   rig.tick(1000);  // the heartbeat reports it
   const auto beats = rig.received(Function::kHeartbeat);
   ASSERT_FALSE(beats.empty());
-  EXPECT_EQ(beats.back().data[2], kFaultWatchdog);
+  EXPECT_EQ(beats.back().data[2], bit(Fault::kWatchdog));
   rig.send(0x041, {1});  // enable refused while latched
   EXPECT_EQ(rig.received(Function::kError).size(), 1u);
   rig.send(0x141, {});  // CLEAR_FAULTS

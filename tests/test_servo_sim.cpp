@@ -64,7 +64,7 @@ TEST(SimJoint, OpenBridgeInARunningJointCutsTorqueInTheSameTick) {
   ASSERT_GT(std::fabs(joint.motor.last_command_Nm), 1.0f);
   joint.bridge_adc.forced_counts = 32767;  // a broken bridge wire pulls the in-amp to a rail
   joint.tick();
-  EXPECT_EQ(fault_code(joint.servo.faults), kFaultAdcRail);
+  EXPECT_EQ(fault_code(joint.servo.faults), Fault::kAdcRail);
   EXPECT_EQ(joint.motor.last_command_Nm, 0.0f);
 }
 
@@ -74,7 +74,7 @@ TEST(SimJoint, AGlitchTripsTheRateCheckAndALargeTorqueTheOverload) {
     joint.run_autozero();
     joint.bridge_adc.added_counts = 2000;  // +41.7 N·m in one tick: 4.2e5 N·m/s
     joint.tick();
-    EXPECT_EQ(fault_code(joint.servo.faults), kFaultTorqueRate);
+    EXPECT_EQ(fault_code(joint.servo.faults), Fault::kTorqueRate);
   }
   {
     // The link pushed hard enough to overload the sensor: a slowly growing offset avoids the
@@ -85,7 +85,7 @@ TEST(SimJoint, AGlitchTripsTheRateCheckAndALargeTorqueTheOverload) {
       joint.bridge_adc.added_counts = i;
       joint.tick();
     }
-    EXPECT_EQ(fault_code(joint.servo.faults), kFaultOverload);
+    EXPECT_EQ(fault_code(joint.servo.faults), Fault::kOverload);
   }
 }
 

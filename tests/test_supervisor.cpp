@@ -12,8 +12,8 @@ namespace {
 using namespace jtf;
 using namespace jtf::test;
 
-void expect_latched(Rig& rig, std::uint16_t fault) {
-  EXPECT_EQ(rig.servo.faults & fault, fault);
+void expect_latched(Rig& rig, Fault fault) {
+  EXPECT_TRUE(has(rig.servo.faults, fault));
   EXPECT_EQ(fault_code(rig.servo.faults), fault);
   EXPECT_EQ(rig.motor.last, 0.0f) << "safe reaction must act in the same tick";
   EXPECT_EQ(rig.servo.mode, Mode::kDisabled);
@@ -25,7 +25,7 @@ TEST(Supervisor, OpenBridgeAtTheUpperRailLatchesWithinOneTick) {
   running(rig);
   rig.adc.counts = 32767;
   rig.tick();
-  expect_latched(rig, kFaultAdcRail);
+  expect_latched(rig, Fault::kAdcRail);
 }
 
 TEST(Supervisor, LowerRailLatches) {
@@ -33,7 +33,7 @@ TEST(Supervisor, LowerRailLatches) {
   running(rig);
   rig.adc.counts = -32768;
   rig.tick();
-  expect_latched(rig, kFaultAdcRail);
+  expect_latched(rig, Fault::kAdcRail);
 }
 
 TEST(Supervisor, OverloadAboveTwiceNominalLatches) {
@@ -46,7 +46,7 @@ TEST(Supervisor, OverloadAboveTwiceNominalLatches) {
   EXPECT_EQ(rig.servo.faults, 0);
   rig.adc.counts = static_cast<std::int32_t>(610.0f / kNmPerCount);  // > 600 N·m
   rig.tick();
-  expect_latched(rig, kFaultOverload);
+  expect_latched(rig, Fault::kOverload);
 }
 
 TEST(Supervisor, ImplausibleRateOfChangeLatches) {
@@ -58,7 +58,7 @@ TEST(Supervisor, ImplausibleRateOfChangeLatches) {
   EXPECT_EQ(rig.servo.faults, 0);
   rig.adc.counts += static_cast<std::int32_t>(21.0f / kNmPerCount);
   rig.tick();
-  expect_latched(rig, kFaultTorqueRate);
+  expect_latched(rig, Fault::kTorqueRate);
 }
 
 TEST(Supervisor, FaultIsReportedUntilClearedAndRelatchesIfStillThere) {
@@ -68,7 +68,7 @@ TEST(Supervisor, FaultIsReportedUntilClearedAndRelatchesIfStillThere) {
   rig.tick();
   rig.adc.counts = 0;  // cause gone: still reported
   rig.tick(50);
-  EXPECT_EQ(fault_code(rig.servo.faults), kFaultAdcRail);
+  EXPECT_EQ(fault_code(rig.servo.faults), Fault::kAdcRail);
   EXPECT_EQ(rig.motor.last, 0.0f);
   servo_clear_faults(rig.servo);
   rig.tick();
@@ -76,7 +76,7 @@ TEST(Supervisor, FaultIsReportedUntilClearedAndRelatchesIfStillThere) {
   EXPECT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
   rig.adc.counts = 32767;  // cause back: latched again
   rig.tick();
-  EXPECT_EQ(fault_code(rig.servo.faults), kFaultAdcRail);
+  EXPECT_EQ(fault_code(rig.servo.faults), Fault::kAdcRail);
 }
 
 TEST(Supervisor, ClearingFaultsOnAHealthyJointChangesNothing) {
@@ -116,7 +116,7 @@ TEST(Supervisor, WatchdogFiresWithoutSetpoints) {
   EXPECT_EQ(rig.servo.faults, 0);
   EXPECT_NEAR(rig.motor.last, 20.0f, 1e-4f);
   rig.tick(1);
-  EXPECT_EQ(fault_code(rig.servo.faults), kFaultWatchdog);
+  EXPECT_EQ(fault_code(rig.servo.faults), Fault::kWatchdog);
   EXPECT_EQ(rig.motor.last, 0.0f);
   servo_clear_faults(rig.servo);
   ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);

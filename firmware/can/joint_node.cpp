@@ -199,7 +199,7 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
     hal::CanFrame out = frame_for(Function::kHeartbeat, node.node_id);
     encode_field(hb.fields[0], static_cast<float>(servo.mode), out.data);
     encode_field(hb.fields[1], joint_node_flags(servo), out.data);
-    encode_field(hb.fields[2], fault_code(servo.faults), out.data);
+    encode_field(hb.fields[2], bit(fault_code(servo.faults)), out.data);
     encode_field(hb.fields[3], servo.faults, out.data);
     encode_field(hb.fields[4], node.heartbeat_sequence++, out.data);
     send(node, bus, out);
