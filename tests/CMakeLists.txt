@@ -47,7 +47,7 @@ jtf_test(test_experiments LABEL simulation LINK jtf_closed_loop)
 jtf_test(test_sim_drive LABEL simulation LINK jtf_closed_loop_cia402)
 jtf_test(test_servo_through_drive LABEL simulation LINK jtf_closed_loop_cia402)
 jtf_test(test_can_protocol LABEL simulation LINK jtf_can_sim)
-jtf_test(test_ident LABEL simulation LINK jtf_ident)
+jtf_test(test_ident LABEL simulation LINK jtf_ident jtf_closed_loop)  # runs made on the sim
 jtf_test(test_autotune LABEL simulation LINK jtf_autotune)
 
 # The command line: exit codes and the JSON keys.
@@ -66,11 +66,12 @@ set_tests_properties(layers_include_directions layers_checker_rejects_upward_inc
 
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
-# native, hence the lock.
+# native, hence the lock. The guest gets 540 s (tools/vcan-vm.sh defaults to 300: autotune took
+# 257-287 s on a loaded machine), inside ctest's 600.
 foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune
                socketcan_contract)
   add_test(NAME ${script}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600
-    ENVIRONMENT "JTF_BIN=${CMAKE_BINARY_DIR}/bin")
+    ENVIRONMENT "JTF_BIN=${CMAKE_BINARY_DIR}/bin;VCAN_VM_TIMEOUT=540")
 endforeach()

@@ -3,7 +3,4 @@ target_sources(jtf PRIVATE cmd_ident.cpp)
 target_link_libraries(jtf PRIVATE jtf_ident)
 
 add_library(jtf_ident STATIC welch.cpp rational_fit.cpp ident.cpp)
-# jtf_closed_loop is not used by the library: tests/test_ident.cpp, which links jtf_ident only,
-# generates its disturbance runs with the simulator.
-target_link_libraries(jtf_ident PUBLIC jtf_tools_lib Eigen3::Eigen jtf_closed_loop)
-target_link_libraries(jtf_ident PRIVATE jtf_host_flags)
+target_link_libraries(jtf_ident PUBLIC jtf_tools_lib Eigen3::Eigen PRIVATE jtf_host_flags)
