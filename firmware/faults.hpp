@@ -22,7 +22,18 @@ using FaultBits = std::uint16_t;
 // The fault to report first: the lowest set bit; Fault::kNone when healthy.
 constexpr Fault fault_code(FaultBits fault_bits) { return lowest_bit<Fault>(fault_bits); }
 
-// "none", "adc_rail", "overload", "torque_rate", "watchdog" (the names of docs/config.md).
+// Each fault's name, as docs/config.md, the CAN doc and the DBC give it: the one table.
+struct FaultName {
+  Fault fault;
+  const char* name;
+};
+inline constexpr FaultName kFaultNames[] = {
+    {Fault::kNone, "none"},           {Fault::kAdcRail, "adc_rail"},
+    {Fault::kOverload, "overload"},   {Fault::kTorqueRate, "torque_rate"},
+    {Fault::kWatchdog, "watchdog"},
+};
+
+// The name of kFaultNames, or "unknown".
 const char* to_string(Fault fault);
 
 }  // namespace jtf

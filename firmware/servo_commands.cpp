@@ -38,13 +38,8 @@ const char* to_string(CommandResult result) {
 }
 
 const char* to_string(Fault fault) {
-  switch (fault) {
-    case Fault::kNone: return "none";
-    case Fault::kAdcRail: return "adc_rail";
-    case Fault::kOverload: return "overload";
-    case Fault::kTorqueRate: return "torque_rate";
-    case Fault::kWatchdog: return "watchdog";
-  }
+  for (const FaultName& f : kFaultNames)
+    if (f.fault == fault) return f.name;
   return "unknown";
 }
 

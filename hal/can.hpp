@@ -71,6 +71,17 @@ enum class CanStatus : std::uint8_t {
   kError,   // an invalid frame, a bus not open, or any other failure
 };
 
+constexpr const char* to_string(CanStatus status) {
+  switch (status) {
+    case CanStatus::kOk: return "ok";
+    case CanStatus::kEmpty: return "empty";
+    case CanStatus::kFull: return "transmit queue full";
+    case CanStatus::kBusOff: return "bus-off";
+    case CanStatus::kError: return "bus error";
+  }
+  return "unknown";
+}
+
 class CanBus {
  public:
   virtual CanStatus send(const CanFrame& frame) = 0;

@@ -53,17 +53,6 @@ class CanContractFixture {
 // ---------------------------------------------------------------------------------------------
 // Frames and helpers.
 
-inline const char* to_string(CanStatus s) {
-  switch (s) {
-    case CanStatus::kOk: return "kOk";
-    case CanStatus::kEmpty: return "kEmpty";
-    case CanStatus::kFull: return "kFull";
-    case CanStatus::kBusOff: return "kBusOff";
-    case CanStatus::kError: return "kError";
-  }
-  return "?";
-}
-
 inline std::string describe(const CanFrame& f) {
   std::ostringstream s;
   s << std::hex << std::uppercase << f.id << (f.extended ? "x" : "") << (f.rtr ? " R" : "") << " ["

@@ -76,7 +76,7 @@ enum class ValueKind : std::uint8_t {
   kNone,        // a number
   kEnumerated,  // one of `names`
   kBits,        // an OR of `names`
-  kFaultCode,   // a fault code of firmware/faults.hpp (named by fault_name)
+  kFaultCode,   // a fault code of firmware/faults.hpp (named by to_string(Fault))
   kFaultBits,   // an OR of them
 };
 struct FieldValues {

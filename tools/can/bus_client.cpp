@@ -11,17 +11,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const char* to_string(hal::CanStatus s) {
-  switch (s) {
-    case hal::CanStatus::kOk: return "ok";
-    case hal::CanStatus::kEmpty: return "empty";
-    case hal::CanStatus::kFull: return "transmit queue full";
-    case hal::CanStatus::kBusOff: return "bus-off";
-    case hal::CanStatus::kError: return "bus error";
-  }
-  return "unknown";
-}
-
 Clock::time_point deadline_after(Seconds s) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(s);
 }

@@ -1,7 +1,6 @@
 #include "tools/can/can_text.hpp"
 
 #include <cstdio>
-#include <cstring>
 #include <sstream>
 #include <vector>
 
@@ -47,14 +46,11 @@ int bit_of(std::uint16_t mask) {
   return b;
 }
 
-// The fault codes of firmware/faults.hpp: its single bits that fault_name() knows.
+// The fault codes of firmware/faults.hpp (its name table), without kNone.
 std::vector<ValueName> fault_codes() {
   std::vector<ValueName> out;
-  for (int b = 0; b < 16; ++b) {
-    const auto code = static_cast<std::uint16_t>(1u << b);
-    const char* name = fault_name(code);
-    if (std::strcmp(name, fault_name(0xFFFFu)) != 0) out.push_back({code, name});  // not "unknown"
-  }
+  for (const FaultName& f : kFaultNames)
+    if (f.fault != Fault::kNone) out.push_back({bit(f.fault), f.name});
   return out;
 }
 
@@ -63,7 +59,7 @@ std::vector<ValueName> value_list(const FieldValues& v) {
   std::vector<ValueName> out;
   if (v.kind == ValueKind::kEnumerated) out.assign(v.names, v.names + v.count);
   if (v.kind == ValueKind::kFaultCode) {
-    out.push_back({kFaultNone, fault_name(kFaultNone)});
+    out.push_back({bit(Fault::kNone), to_string(Fault::kNone)});
     for (const ValueName& f : fault_codes()) out.push_back(f);
   }
   return out;
