@@ -8,5 +8,6 @@ namespace jtf {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 inline constexpr float kPiF = std::numbers::pi_v<float>;
+inline constexpr float kTwoPiF = 2.0f * std::numbers::pi_v<float>;
 
 }  // namespace jtf

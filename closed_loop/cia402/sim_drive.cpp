@@ -4,12 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "common/constants.hpp"
+
 namespace jtf::closed_loop::cia402 {
 namespace {
 
 using namespace jtf::canopen;
 
-constexpr double kTwoPi = 6.283185307179586;
 
 std::int16_t saturate_i16(double v) {
   return static_cast<std::int16_t>(std::lround(std::clamp(v, -32768.0, 32767.0)));

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/constants.hpp"
 #include "tools/ident/ident.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
@@ -38,7 +39,7 @@ void write_bode(const IdentResult& r, const std::string& path) {
   Series h_data{"H data (eq. 29)", {}}, h_fit{"H fit", {}}, h_phase_data{"H data", {}},
       h_phase_fit{"H fit", {}}, g_data{"G data", {}}, g_fit{"G fit", {}}, c0{"coherence Q = 0", {}},
       c1{"coherence Q = 1", {}};
-  constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+  constexpr double kDegrees = 180.0 / kPi;
   for (std::size_t k = first; k <= last && first <= last; ++k) {
     const std::complex<double> s(0.0, r.freq_rad_s[k]);
     const std::complex<double> h = evaluate(r.fit_h.tf, s), g = evaluate(r.fit_g.tf, s);
