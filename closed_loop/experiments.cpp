@@ -14,7 +14,6 @@ namespace {
 
 using closed_loop::SimJoint;
 
-
 // Running RMS / max of the tracking error and RMS of tau_J over the scored window.
 struct Score {
   double sum_e2 = 0, max_e = 0, sum_tau2 = 0;
@@ -72,7 +71,9 @@ double autozero_seconds(const ServoConfig& servo) {
 // One simulated run: the joint, its trace and its faults.
 struct Run {
   Run(const RigConfig& rig_config, const sim::PlantConfig& plant, ExperimentResult& result_out)
-      : rig(rig_config), joint(plant, rig_config.servo), result(result_out),
+      : rig(rig_config),
+        joint(plant, rig_config.servo),
+        result(result_out),
         recorder(rig_config.servo.rate_Hz) {
     start(joint);
   }
@@ -85,14 +86,13 @@ struct Run {
   template <class ReferenceFn, class AfterTick>
   void follow(double seconds, ReferenceFn reference, Score* score, AfterTick after_tick) {
     const double t0 = joint.time_s();
-    const int n = static_cast<int>(
-        std::lround(seconds * static_cast<double>(joint.servo.config.rate_Hz)));
+    const int n =
+        static_cast<int>(std::lround(seconds * static_cast<double>(joint.servo.config.rate_Hz)));
     for (int k = 0; k < n; ++k) {
       const Reference ref = reference(joint.time_s() - t0);
       const double tau_ff = rig.plant.rotor.inertia_kgm2 * ref.alpha +
                             rig.plant.rotor.viscous_Nms_per_rad * ref.omega;
-      servo_set_position(joint.servo, {static_cast<float>(ref.theta),
-                                       static_cast<float>(ref.omega),
+      servo_set_position(joint.servo, {static_cast<float>(ref.theta), static_cast<float>(ref.omega),
                                        static_cast<float>(tau_ff)});
       joint.tick();
       result.faults |= joint.servo.faults;
@@ -121,8 +121,12 @@ ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& 
   Run run(rig, plant, r);
   const double ramp_rad_s = 0.2;  // the ramp reference of Fig. 10
   Score score;
-  run.follow(o.seconds > 0 ? o.seconds : 20.0,
-             [&](double t) { return Reference{ramp_rad_s * t, ramp_rad_s, 0.0}; }, &score);
+  run.follow(
+      o.seconds > 0 ? o.seconds : 20.0,
+      [&](double t) {
+        return Reference{ramp_rad_s * t, ramp_rad_s, 0.0};
+      },
+      &score);
   score.store(r);
   r.ticks = run.joint.servo.ticks;
   return r;
@@ -135,20 +139,26 @@ ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
   Run run(rig, plant, r);
   // Approach the trajectory's start, pi/4, by a quintic over 2 s and hold 1 s (not scored).
   const double amplitude = kPi / 4.0, t_move = 2.0, t_hold = 1.0;
-  run.follow(t_move + t_hold, [&](double t) {
-    const double s = std::fmin(1.0, t / t_move);
-    if (s >= 1.0) return Reference{amplitude, 0.0, 0.0};
-    return Reference{amplitude * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
-                     amplitude * 30.0 * s * s * (1.0 - s) * (1.0 - s) / t_move,
-                     amplitude * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (t_move * t_move)};
-  }, nullptr);
+  run.follow(
+      t_move + t_hold,
+      [&](double t) {
+        const double s = std::fmin(1.0, t / t_move);
+        if (s >= 1.0) return Reference{amplitude, 0.0, 0.0};
+        return Reference{amplitude * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
+                         amplitude * 30.0 * s * s * (1.0 - s) * (1.0 - s) / t_move,
+                         amplitude * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (t_move * t_move)};
+      },
+      nullptr);
   // The chapter's trajectory theta_d = (pi/4) cos(pi t / 3).
   const double w = kPi / 3.0;
   Score score;
-  run.follow(o.seconds > 0 ? o.seconds : 12.0, [&](double t) {
-    const double theta = amplitude * std::cos(w * t);
-    return Reference{theta, -amplitude * w * std::sin(w * t), -w * w * theta};
-  }, &score);
+  run.follow(
+      o.seconds > 0 ? o.seconds : 12.0,
+      [&](double t) {
+        const double theta = amplitude * std::cos(w * t);
+        return Reference{theta, -amplitude * w * std::sin(w * t), -w * w * theta};
+      },
+      &score);
   score.store(r);
   r.ticks = run.joint.servo.ticks;
   return r;
@@ -198,10 +208,14 @@ ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
   if (!(std::isfinite(options.seconds) && options.seconds >= 0.0 && options.seconds <= 3600.0))
     throw ConfigError("--seconds: must be in [0, 3600]");
   ExperimentResult r;
-  if (name == "disturbance") r = run_disturbance(rig, options);
-  else if (name == "payload") r = run_payload(rig, options);
-  else if (name == "sensitivity") r = run_sensitivity(rig, options);
-  else throw ConfigError("unknown experiment '" + name + "' (disturbance, payload, sensitivity)");
+  if (name == "disturbance")
+    r = run_disturbance(rig, options);
+  else if (name == "payload")
+    r = run_payload(rig, options);
+  else if (name == "sensitivity")
+    r = run_sensitivity(rig, options);
+  else
+    throw ConfigError("unknown experiment '" + name + "' (disturbance, payload, sensitivity)");
   r.experiment = name;
   return r;
 }

@@ -15,8 +15,8 @@
 namespace jtf::closed_loop {
 
 struct ExperimentOptions {
-  double seconds = 0.0;                    // 0: the experiment's default duration
-  std::optional<std::uint64_t> seed;       // disturbance seed (default: the config's)
+  double seconds = 0.0;                             // 0: the experiment's default duration
+  std::optional<std::uint64_t> seed;                // disturbance seed (default: the config's)
   std::vector<double> freqs_rad_s{1.0, 5.0, 10.0};  // sensitivity only
 };
 
@@ -27,13 +27,13 @@ struct TraceRow {
 
 struct ExperimentResult {
   std::string experiment;
-  double rms_error_rad = 0.0;      // theta_ref - theta over the scored window
+  double rms_error_rad = 0.0;  // theta_ref - theta over the scored window
   double max_error_rad = 0.0;
   double rms_tau_joint_Nm = 0.0;
   std::uint64_t ticks = 0;
-  std::uint16_t faults = 0;        // OR of the fault bits latched during the run
+  std::uint16_t faults = 0;  // OR of the fault bits latched during the run
   std::vector<double> freq_rad_s, magnitude_rad_per_Nm;  // sensitivity only
-  std::vector<TraceRow> trace;     // decimated to at most 1 kHz
+  std::vector<TraceRow> trace;                           // decimated to at most 1 kHz
 };
 
 inline const std::vector<std::string>& experiment_names() {

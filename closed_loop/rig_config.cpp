@@ -6,8 +6,8 @@
 #include <fstream>
 #include <initializer_list>
 #include <set>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "common/yaml_section.hpp"
 #include "firmware/config_check.hpp"
@@ -40,9 +40,12 @@ void read_q_filter(const YAML::Node& n, const std::string& key, ContinuousTf& tf
                    double& prewarp_rad_s) {
   if (n.IsScalar()) {
     const std::string word = n.Scalar();
-    if (word == "off") tf = {{0.0}, 1, {1.0}, 1};
-    else if (word == "one") tf = {{1.0}, 1, {1.0}, 1};
-    else fail(key, "must be off, one or {num, den}, got '" + word + "'");
+    if (word == "off")
+      tf = {{0.0}, 1, {1.0}, 1};
+    else if (word == "one")
+      tf = {{1.0}, 1, {1.0}, 1};
+    else
+      fail(key, "must be off, one or {num, den}, got '" + word + "'");
     return;
   }
   const Section q(n, key);
@@ -104,9 +107,10 @@ void read_servo(const Section& s, ServoConfig& c) {
     p.read("output_limit_Nm", c.pid.output_limit_Nm);
     p.read("integrator_limit_Nm", c.pid.integrator_limit_Nm);
     p.read("back_calculation_gain_per_s", c.pid.back_calculation_gain_per_s);
-    p.read_choice("anti_windup",
-                  {{"clamp", AntiWindup::kClamp}, {"back_calculation", AntiWindup::kBackCalculation}},
-                  c.pid.anti_windup);
+    p.read_choice(
+        "anti_windup",
+        {{"clamp", AntiWindup::kClamp}, {"back_calculation", AntiWindup::kBackCalculation}},
+        c.pid.anti_windup);
     p.finish();
   }
   if (s.has("limits")) {
@@ -117,10 +121,10 @@ void read_servo(const Section& s, ServoConfig& c) {
   }
   if (s.has("supervisor")) {
     const Section v(s.node("supervisor"), s.path("supervisor"));
-    v.read_choice("safe_reaction",
-                  {{"torque_off", SafeReaction::kTorqueOff},
-                   {"damped_hold", SafeReaction::kDampedHold}},
-                  c.supervisor.safe_reaction);
+    v.read_choice(
+        "safe_reaction",
+        {{"torque_off", SafeReaction::kTorqueOff}, {"damped_hold", SafeReaction::kDampedHold}},
+        c.supervisor.safe_reaction);
     v.read("damped_hold_kd", c.supervisor.damped_hold_kd);
     v.read("watchdog_timeout_s", c.supervisor.watchdog_timeout_s);
     v.finish();
@@ -139,8 +143,8 @@ std::string yaml_key_of_servo_key(const std::string& key) {
       {"encoder.velocity_filter_s", "servo.velocity_filter_s"}};
   for (const auto& pair : kSensorKeys)
     if (key == pair[0]) return pair[1];
-  if (key.rfind("servo", 0) == 0 || key.rfind("q_filter", 0) == 0 ||
-      key.rfind("sensor.", 0) == 0 || key.rfind("encoder.", 0) == 0)
+  if (key.rfind("servo", 0) == 0 || key.rfind("q_filter", 0) == 0 || key.rfind("sensor.", 0) == 0 ||
+      key.rfind("encoder.", 0) == 0)
     return key;
   return "servo." + key;
 }
@@ -207,7 +211,8 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
     d.read("start_s", c.plant.disturbance.start_s);
     d.read("frequency_rad_s", c.plant.disturbance.frequency_rad_s);
     d.read_choice("kind",
-                  {{"none", DisturbanceKind::kNone}, {"random", DisturbanceKind::kRandom},
+                  {{"none", DisturbanceKind::kNone},
+                   {"random", DisturbanceKind::kRandom},
                    {"sine", DisturbanceKind::kSine}},
                   c.plant.disturbance.kind);
     d.finish();
@@ -227,8 +232,8 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
   if (top.has("servo")) {
     read_servo(Section(top.node("servo"), "servo"), c.servo);
   }
-  if (top.has("q_filter")) read_q_filter(top.node("q_filter"), "q_filter", c.servo.q_filter,
-                                         c.servo.q_prewarp_rad_s);
+  if (top.has("q_filter"))
+    read_q_filter(top.node("q_filter"), "q_filter", c.servo.q_filter, c.servo.q_prewarp_rad_s);
   top.finish();
   // One ADC and one encoder: the firmware sees the plant's settings.
   c.servo.sensor.adc_bits = c.plant.sensor.adc_bits;

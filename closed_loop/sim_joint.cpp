@@ -21,8 +21,8 @@ void SimJoint::tick() {
 }
 
 void SimJoint::run_autozero() {
-  for (int i = 0; i < servo.config.sensor.autozero_samples + 1 && !torque_sensor_zeroed(servo.sensor);
-       ++i)
+  for (int i = 0;
+       i < servo.config.sensor.autozero_samples + 1 && !torque_sensor_zeroed(servo.sensor); ++i)
     tick();
 }
 

@@ -2,10 +2,10 @@
 // benchmark. tick() runs one servo tick on the current measurements, then advances the plant
 // by one servo period with the new motor command held (zero-order hold).
 #pragma once
+#include "closed_loop/rig_config.hpp"
 #include "firmware/servo.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "sim/plant.hpp"
-#include "closed_loop/rig_config.hpp"
 
 namespace jtf::closed_loop {
 

@@ -7,20 +7,18 @@
 namespace jtf {
 
 template <class Enum>
-  requires std::is_enum_v<Enum>
+requires std::is_enum_v<Enum>
 constexpr std::underlying_type_t<Enum> bit(Enum e) {
   return static_cast<std::underlying_type_t<Enum>>(e);
 }
 
 template <class Enum>
-  requires std::is_enum_v<Enum>
-constexpr bool has(std::underlying_type_t<Enum> bits, Enum e) {
-  return (bits & bit(e)) != 0;
-}
+requires std::is_enum_v<Enum>
+constexpr bool has(std::underlying_type_t<Enum> bits, Enum e) { return (bits & bit(e)) != 0; }
 
 // The lowest set bit of `bits` (the first to report), or the enumerator 0 when none is set.
 template <class Enum>
-  requires std::is_enum_v<Enum>
+requires std::is_enum_v<Enum>
 constexpr Enum lowest_bit(std::underlying_type_t<Enum> bits) {
   using Bits = std::underlying_type_t<Enum>;
   return static_cast<Enum>(static_cast<Bits>(bits & static_cast<Bits>(~bits + 1u)));

@@ -195,9 +195,9 @@ double section_gain_at_dc(const Biquad& q) {
 }
 
 double section_gain_at_nyquist(const Biquad& q) {
-  return is_first_order(q) ? (2.0 * d(q.b0) - d(q.B1)) / (2.0 - d(q.A1))
-                           : (4.0 * d(q.b0) - 2.0 * d(q.B1) + d(q.B2)) /
-                                 (4.0 - 2.0 * d(q.A1) + d(q.A2));
+  return is_first_order(q)
+             ? (2.0 * d(q.b0) - d(q.B1)) / (2.0 - d(q.A1))
+             : (4.0 * d(q.b0) - 2.0 * d(q.B1) + d(q.B2)) / (4.0 - 2.0 * d(q.A1) + d(q.A2));
 }
 
 }  // namespace
@@ -246,8 +246,7 @@ void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, floa
     // s2 = A1 y - B1 x, and the output s1 = y - b0 x.
     const double output = section_gain_at_dc(q) * input;
     state.s1[i] = static_cast<float>(output - d(q.b0) * input);
-    state.s2[i] = is_first_order(q) ? 0.0f
-                                    : static_cast<float>(d(q.A1) * output - d(q.B1) * input);
+    state.s2[i] = is_first_order(q) ? 0.0f : static_cast<float>(d(q.A1) * output - d(q.B1) * input);
     input = output;
   }
 }
@@ -264,10 +263,9 @@ std::complex<double> biquad_cascade_response(const BiquadCascade& filter, double
   for (int i = 0; i < clamped_count(filter.count); ++i) {
     const Biquad& q = filter.section[i];
     // (b0 d^2 + B1 d + B2) / (d^2 + A1 d + A2), first order (b0 d + B1) / (d + A1).
-    response *= is_first_order(q)
-                    ? (d(q.b0) * delta + d(q.B1)) / (delta + d(q.A1))
-                    : ((d(q.b0) * delta + d(q.B1)) * delta + d(q.B2)) /
-                          ((delta + d(q.A1)) * delta + d(q.A2));
+    response *= is_first_order(q) ? (d(q.b0) * delta + d(q.B1)) / (delta + d(q.A1))
+                                  : ((d(q.b0) * delta + d(q.B1)) * delta + d(q.B2)) /
+                                        ((delta + d(q.A1)) * delta + d(q.A2));
   }
   return response;
 }
@@ -323,7 +321,8 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
     return E::kBadPrewarp;
   }
   int num_first = 0;  // strip the numerator's leading zeros
-  for (; num_first < tf.num_len && tf.num[num_first] == 0.0; ++num_first) {}
+  for (; num_first < tf.num_len && tf.num[num_first] == 0.0; ++num_first) {
+  }
   const double* num = tf.num + num_first;
   const int num_len = tf.num_len - num_first;  // 0: identically zero numerator (Q = 0)
   const double* den = tf.den;
@@ -338,7 +337,8 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   }
   Roots poles;
   if (!find_roots(den, den_degree, poles)) return E::kRootFindingFailed;
-  for (int i = 0; i < poles.real_count; ++i) if (!(poles.real[i] < 0.0)) return E::kUnstable;
+  for (int i = 0; i < poles.real_count; ++i)
+    if (!(poles.real[i] < 0.0)) return E::kUnstable;
   for (int i = 0; i < poles.pair_count; ++i) {
     if (!(poles.pair[i].real() < -kStabilityMargin * std::abs(poles.pair[i]))) return E::kUnstable;
   }

@@ -18,8 +18,8 @@
 
 namespace jtf {
 
-inline constexpr int kMaxFilterOrder = 8;                  // order of num(s) and den(s)
-inline constexpr int kMaxBiquads = kMaxFilterOrder / 2;    // sections in a cascade
+inline constexpr int kMaxFilterOrder = 8;                // order of num(s) and den(s)
+inline constexpr int kMaxBiquads = kMaxFilterOrder / 2;  // sections in a cascade
 
 // One section in delta form. With d = z - 1 (d^-1 = 1 / (z - 1) is an accumulator):
 //   H = (b0 + B1 d^-1 + B2 d^-2) / (1 + A1 d^-1 + A2 d^-2).

@@ -11,44 +11,44 @@ enum class AntiWindup : std::uint8_t { kClamp, kBackCalculation };
 enum class SafeReaction : std::uint8_t { kTorqueOff, kDampedHold };
 
 struct TorqueSensorConfig {
-  int adc_bits = 16;                        // bipolar ADC resolution
-  float adc_full_scale_V = 20.48f;          // ADC input span is +/- this
+  int adc_bits = 16;                // bipolar ADC resolution
+  float adc_full_scale_V = 20.48f;  // ADC input span is +/- this
   // eq. 12: tau_J = alpha tau_S + beta, tau_S the sensor output in V.
   float sensor_gain_Nm_per_V = 1.0f / 0.030f;  // alpha: the chapter's 30 mV/N·m
   float sensor_offset_Nm = 0.0f;               // beta: replaced by the auto-zero at start-up
-  int autozero_samples = 1000;              // samples averaged at start-up (motor command zero)
-  float overload_Nm = 600.0f;               // 2 x the 300 N·m nominal
-  float max_rate_Nm_per_s = 2.0e5f;         // |d tau_J/dt| above this is implausible
+  int autozero_samples = 1000;                 // samples averaged at start-up (motor command zero)
+  float overload_Nm = 600.0f;                  // 2 x the 300 N·m nominal
+  float max_rate_Nm_per_s = 2.0e5f;            // |d tau_J/dt| above this is implausible
 };
 
 struct EncoderConfig {
   std::int64_t counts_per_rev = 1 << 20;
-  float velocity_filter_s = 0.001f;         // first-order filter on the differenced position
+  float velocity_filter_s = 0.001f;  // first-order filter on the differenced position
 };
 
 struct PidConfig {
-  float kp = 45.0f;                         // N·m/rad
-  float ki = 10.0f;                         // N·m/(rad s)
-  float kd = 4.0f;                          // N·m s/rad, on measured velocity
-  float output_limit_Nm = 250.0f;           // |u| limit
-  float integrator_limit_Nm = 100.0f;       // |integral term| limit
+  float kp = 45.0f;                    // N·m/rad
+  float ki = 10.0f;                    // N·m/(rad s)
+  float kd = 4.0f;                     // N·m s/rad, on measured velocity
+  float output_limit_Nm = 250.0f;      // |u| limit
+  float integrator_limit_Nm = 100.0f;  // |integral term| limit
   AntiWindup anti_windup = AntiWindup::kClamp;
   float back_calculation_gain_per_s = 50.0f;  // tracking gain for kBackCalculation
 };
 
 struct LimitsConfig {
-  float torque_limit_Nm = 300.0f;           // |tau_Md| limit
-  float slew_limit_Nm_per_s = 1.0e5f;       // |d tau_Md/dt| limit
+  float torque_limit_Nm = 300.0f;      // |tau_Md| limit
+  float slew_limit_Nm_per_s = 1.0e5f;  // |d tau_Md/dt| limit
 };
 
 struct SupervisorConfig {
   SafeReaction safe_reaction = SafeReaction::kTorqueOff;
-  float damped_hold_kd = 5.0f;              // N·m s/rad for kDampedHold
-  float watchdog_timeout_s = 0.0f;          // 0 disables the setpoint watchdog
+  float damped_hold_kd = 5.0f;      // N·m s/rad for kDampedHold
+  float watchdog_timeout_s = 0.0f;  // 0 disables the setpoint watchdog
 };
 
 struct ServoConfig {
-  float rate_Hz = 10000.0f;                 // tick rate, 100 Hz .. 50 kHz
+  float rate_Hz = 10000.0f;  // tick rate, 100 Hz .. 50 kHz
   TorqueSensorConfig sensor;
   EncoderConfig encoder;
   PidConfig pid;
@@ -57,7 +57,7 @@ struct ServoConfig {
   // Q(s) of eq. 26, continuous; designed into biquads at rate_Hz by servo_configure().
   // Default: Q = 1 (num {1}, den {1}).
   ContinuousTf q_filter = {{1.0}, 1, {1.0}, 1};
-  double q_prewarp_rad_s = 0.0;             // 0: plain Tustin
+  double q_prewarp_rad_s = 0.0;  // 0: plain Tustin
 };
 
 inline constexpr float kMinRateHz = 100.0f;

@@ -8,8 +8,8 @@ namespace jtf {
 
 struct ConfigStatus {
   bool ok = true;
-  const char* key = "";       // dotted key of the first bad value, "" when ok
-  const char* message = "";   // why it is bad, "" when ok
+  const char* key = "";      // dotted key of the first bad value, "" when ok
+  const char* message = "";  // why it is bad, "" when ok
 };
 
 // Checks every field; on success designs Q(s) at the servo rate into `q_filter_out`

@@ -28,8 +28,8 @@ struct FaultName {
   const char* name;
 };
 inline constexpr FaultName kFaultNames[] = {
-    {Fault::kNone, "none"},           {Fault::kAdcRail, "adc_rail"},
-    {Fault::kOverload, "overload"},   {Fault::kTorqueRate, "torque_rate"},
+    {Fault::kNone, "none"},         {Fault::kAdcRail, "adc_rail"},
+    {Fault::kOverload, "overload"}, {Fault::kTorqueRate, "torque_rate"},
     {Fault::kWatchdog, "watchdog"},
 };
 

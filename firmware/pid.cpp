@@ -6,8 +6,8 @@ namespace jtf {
 namespace {
 
 float proportional_derivative(const PidConfig& c, const PidInput& in) {
-  return c.kp * (in.theta_ref_rad - in.theta_rad) +
-         c.kd * (in.omega_ref_rad_s - in.omega_rad_s) + in.tau_ff_Nm;
+  return c.kp * (in.theta_ref_rad - in.theta_rad) + c.kd * (in.omega_ref_rad_s - in.omega_rad_s) +
+         in.tau_ff_Nm;
 }
 
 }  // namespace
@@ -27,13 +27,12 @@ float pid_step(const PidConfig& c, float dt_s, PidState& state, const PidInput& 
     // Back-calculation: bleed the integral by the saturation excess.
     integral_rate += c.back_calculation_gain_per_s * (u - unlimited);
   }
-  state.integral_Nm = std::clamp(state.integral_Nm + integral_rate * dt_s,
-                                 -c.integrator_limit_Nm, c.integrator_limit_Nm);
+  state.integral_Nm = std::clamp(state.integral_Nm + integral_rate * dt_s, -c.integrator_limit_Nm,
+                                 c.integrator_limit_Nm);
   return u;
 }
 
-void pid_initialise(const PidConfig& c, PidState& state, const PidInput& in,
-                    float u_previous_Nm) {
+void pid_initialise(const PidConfig& c, PidState& state, const PidInput& in, float u_previous_Nm) {
   state.integral_Nm = std::clamp(u_previous_Nm - proportional_derivative(c, in),
                                  -c.integrator_limit_Nm, c.integrator_limit_Nm);
 }

@@ -5,8 +5,8 @@
 
 #include "firmware/biquad.hpp"
 #include "firmware/config.hpp"
-#include "firmware/faults.hpp"
 #include "firmware/config_check.hpp"
+#include "firmware/faults.hpp"
 #include "firmware/pid.hpp"
 #include "firmware/torque_sensor.hpp"
 #include "hal/servo_hal.hpp"
@@ -17,17 +17,17 @@ enum class Mode : std::uint8_t { kDisabled = 0, kTorque = 1, kPosition = 2 };
 
 enum class CommandResult : std::uint8_t {
   kOk = 0,
-  kNotFinite,    // NaN or Inf in the command: ignored
-  kOutOfRange,   // a value outside its range: ignored
-  kFaulted,      // a fault is latched: clear it first
-  kNotReady,     // the start-up auto-zero has not finished
+  kNotFinite,   // NaN or Inf in the command: ignored
+  kOutOfRange,  // a value outside its range: ignored
+  kFaulted,     // a fault is latched: clear it first
+  kNotReady,    // the start-up auto-zero has not finished
 };
 const char* to_string(CommandResult result);
 
 struct PositionSetpoint {
   float theta_rad = 0.0f;
-  float omega_rad_s = 0.0f;   // velocity feedforward
-  float tau_ff_Nm = 0.0f;     // torque feedforward
+  float omega_rad_s = 0.0f;  // velocity feedforward
+  float tau_ff_Nm = 0.0f;    // torque feedforward
 };
 
 // Ranges a setpoint must respect (otherwise kOutOfRange).
@@ -36,7 +36,7 @@ inline constexpr float kMaxSetpointVelocityRadS = 1.0e3f;
 
 struct Servo {
   ServoConfig config;
-  BiquadCascade q_filter;   // Q(z), designed from config.q_filter at config.rate_Hz
+  BiquadCascade q_filter;  // Q(z), designed from config.q_filter at config.rate_Hz
   float dt_s = 1.0e-4f;
 
   // Measurements of the latest tick.
@@ -55,11 +55,11 @@ struct Servo {
   PidState pid;
 
   // Outputs of the latest tick.
-  float q_feedforward_Nm = 0.0f;   // Q(s) tau_J
-  float u_Nm = 0.0f;               // position loop (or torque setpoint) output
-  float tau_motor_cmd_Nm = 0.0f;   // tau_Md after limits, sent to the motor
+  float q_feedforward_Nm = 0.0f;  // Q(s) tau_J
+  float u_Nm = 0.0f;              // position loop (or torque setpoint) output
+  float tau_motor_cmd_Nm = 0.0f;  // tau_Md after limits, sent to the motor
 
-  FaultBits faults = 0;            // latched fault bits (faults.hpp)
+  FaultBits faults = 0;  // latched fault bits (faults.hpp)
   std::uint32_t ticks = 0;
   std::uint32_t ticks_since_setpoint = 0;
 };

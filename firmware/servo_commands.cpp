@@ -59,10 +59,10 @@ ConfigStatus servo_configure(Servo& s, const ServoConfig& config) {
   BiquadCascade q;
   const ConfigStatus status = check_servo_config(config, q);
   if (!status.ok) return status;
-  const bool needs_disabled =
-      config.rate_Hz != s.config.rate_Hz || config.sensor.adc_bits != s.config.sensor.adc_bits ||
-      config.sensor.adc_full_scale_V != s.config.sensor.adc_full_scale_V ||
-      config.encoder.counts_per_rev != s.config.encoder.counts_per_rev;
+  const bool needs_disabled = config.rate_Hz != s.config.rate_Hz ||
+                              config.sensor.adc_bits != s.config.sensor.adc_bits ||
+                              config.sensor.adc_full_scale_V != s.config.sensor.adc_full_scale_V ||
+                              config.encoder.counts_per_rev != s.config.encoder.counts_per_rev;
   if (needs_disabled && s.mode != Mode::kDisabled)
     return {false, "servo", "rate, ADC or encoder settings change only while disabled"};
   // Q biquads set directly (servo_set_q_biquads) stay in force unless Q(s) itself changes.

@@ -13,7 +13,7 @@ void torque_sensor_start(const TorqueSensorConfig& config, TorqueSensorState& st
 }
 
 FaultBits torque_sensor_update(const TorqueSensorConfig& config, float rate_Hz,
-                                   TorqueSensorState& state, std::int32_t adc_counts) {
+                               TorqueSensorState& state, std::int32_t adc_counts) {
   FaultBits faults = 0;
 
   // A conversion at either rail means an open bridge or a saturated amplifier: the value is

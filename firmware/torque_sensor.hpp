@@ -14,7 +14,7 @@ struct TorqueSensorState {
   float sensor_offset_Nm = 0.0f;  // beta in force (auto-zero result or configured)
   int autozero_remaining = 0;     // samples still to average; 0 when zeroed
   float autozero_sum_V = 0.0f;
-  bool have_previous = false;     // tau_J of the previous tick is valid (for the rate check)
+  bool have_previous = false;  // tau_J of the previous tick is valid (for the rate check)
 };
 
 // Starts (or restarts) the auto-zero: the next config.autozero_samples samples are averaged
@@ -29,6 +29,6 @@ inline bool torque_sensor_zeroed(const TorqueSensorState& state) {
 // One ADC sample. Updates tau_S, tau_J and returns the fault bits it detected this sample
 // (Fault::kAdcRail, kOverload, kTorqueRate bits; 0 when healthy).
 FaultBits torque_sensor_update(const TorqueSensorConfig& config, float rate_Hz,
-                                   TorqueSensorState& state, std::int32_t adc_counts);
+                               TorqueSensorState& state, std::int32_t adc_counts);
 
 }  // namespace jtf

@@ -35,8 +35,7 @@ void validate(const PlantConfig& c) {
           "must be > 0");
   const SensorConfig& s = c.sensor;
   require(finite_positive(s.stiffness_Nm_per_rad), "sensor.stiffness_Nm_per_rad", "must be > 0");
-  require(finite_nonnegative(s.damping_Nms_per_rad), "sensor.damping_Nms_per_rad",
-          "must be >= 0");
+  require(finite_nonnegative(s.damping_Nms_per_rad), "sensor.damping_Nms_per_rad", "must be >= 0");
   require(finite_positive(s.bending_stiffness_Nm_per_rad), "sensor.bending_stiffness_Nm_per_rad",
           "must be > 0");
   for (const auto& row : s.sensitivity_matrix)

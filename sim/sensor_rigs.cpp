@@ -10,7 +10,6 @@
 namespace jtf::sim {
 namespace {
 
-
 // Triangle 0 -> 1 -> 0 over u in [0, 1]; `rising` tells the branch.
 double triangle(double u, bool& rising) {
   rising = u < 0.5;
@@ -38,10 +37,9 @@ StaticTestData run_static_test(const SensorConfig& sensor, const StaticTestConfi
       const double x = triangle(static_cast<double>(i) / (n_torsion - 1), rising);
       const double tau = x * test.full_scale_Nm;
       f(5) = tau;
-      extra_V = s * (test.quadratic_fraction * tau * (tau - test.full_scale_Nm) /
-                         test.full_scale_Nm +
-                     (rising ? 0.0 : test.hysteresis_fraction * test.full_scale_Nm *
-                                         std::sin(kPi * x)));
+      extra_V =
+          s * (test.quadratic_fraction * tau * (tau - test.full_scale_Nm) / test.full_scale_Nm +
+               (rising ? 0.0 : test.hysteresis_fraction * test.full_scale_Nm * std::sin(kPi * x)));
     } else {  // bending about x (perpendicular to a wing): 0 -> FS -> 0, no torsion
       bool rising = true;
       const double x =

@@ -15,17 +15,17 @@
 namespace jtf::sim {
 
 struct StaticTestConfig {
-  double full_scale_Nm = 300.0;        // the nominal torque
-  int points = 2000;                   // samples over the whole test
+  double full_scale_Nm = 300.0;  // the nominal torque
+  int points = 2000;             // samples over the whole test
   double bending_full_scale_Nm = 300.0;
-  double bending_fraction = 0.25;      // share of the points spent on the bending sweep
+  double bending_fraction = 0.25;  // share of the points spent on the bending sweep
   // Departures from the linear bridge model that only the static test resolves: a quadratic
   // term (v = s (tau + q tau (tau - FS) / FS), zero at both ends, so the least-squares slope
   // stays s and the largest deviation from the line is q/6 of FS)
   // and hysteresis (the unloading branch above the loading one by h sin(pi tau / FS) of FS).
-  double quadratic_fraction = 0.006;   // q: 0.1 % FS non-linearity
-  double hysteresis_fraction = 0.0005; // h: 0.05 % FS
-  double load_cell_noise_Nm = 0.01;    // reference load cell
+  double quadratic_fraction = 0.006;    // q: 0.1 % FS non-linearity
+  double hysteresis_fraction = 0.0005;  // h: 0.05 % FS
+  double load_cell_noise_Nm = 0.01;     // reference load cell
   double duration_s = 100.0;
   std::uint64_t seed = 11;
 };
@@ -37,12 +37,12 @@ struct StaticTestData {
 StaticTestData run_static_test(const SensorConfig& sensor, const StaticTestConfig& test);
 
 struct HammerTestConfig {
-  double inertia_kgm2 = 0.24;          // I_zz of the disk; I_xx = 0.5 I_zz
+  double inertia_kgm2 = 0.24;  // I_zz of the disk; I_xx = 0.5 I_zz
   double sample_rate_Hz = 3200.0;
   double duration_s = 1.0;
-  double torsion_impulse_Nms = 0.05;   // the hammer's angular impulse about z ...
-  double bending_impulse_Nms = 0.03;   // ... and in bending
-  double damping_ratio = 0.01;         // structural damping of both modes
+  double torsion_impulse_Nms = 0.05;  // the hammer's angular impulse about z ...
+  double bending_impulse_Nms = 0.03;  // ... and in bending
+  double damping_ratio = 0.01;        // structural damping of both modes
   std::uint64_t seed = 12;
 };
 

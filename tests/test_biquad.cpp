@@ -195,8 +195,7 @@ TEST(TustinDesign, FirstOrderLowPassMatchesExactBilinearFormula) {
   for (double w : {0.0, 1.0, 10.0, 50.0, 100.0, 300.0, 1000.0, 3000.0}) {
     const Complex z = std::exp(Complex(0.0, w * T));
     const Complex exact = 1.0 / ((2.0 / T) * (z - 1.0) / (z + 1.0) / w0 + 1.0);
-    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), exact),
-              float_bound(q, w, rate))
+    EXPECT_LT(relative_error(biquad_cascade_response(q, w, rate), exact), float_bound(q, w, rate))
         << "w = " << w;
   }
   EXPECT_NEAR(std::abs(biquad_cascade_response(q, 0.0, rate)), 1.0, 1e-6);  // DC gain 1
@@ -587,9 +586,9 @@ TEST(TustinDesign, RejectsInvalidInputsAndLeavesOutputUnchanged) {
 
 TEST(TustinDesign, ErrorMessages) {
   using E = FilterDesignError;
-  const E all[] = {E::kOk,        E::kEmpty,     E::kNotFinite, E::kLeadingZero,
-                   E::kImproper,  E::kTooHighOrder, E::kUnstable, E::kBadRate,
-                   E::kBadPrewarp, E::kRootFindingFailed};
+  const E all[] = {
+      E::kOk,           E::kEmpty,    E::kNotFinite, E::kLeadingZero, E::kImproper,
+      E::kTooHighOrder, E::kUnstable, E::kBadRate,   E::kBadPrewarp,  E::kRootFindingFailed};
   for (E a : all) {
     ASSERT_NE(to_string(a), nullptr);
     EXPECT_GT(std::strlen(to_string(a)), 1u);
@@ -742,8 +741,8 @@ TEST(Biquad, StabilityIsDecidedInDeltaForm) {
   for (int i = -25; i <= 25; ++i) {
     for (int j = -13; j <= 13; ++j) {
       const double a1 = 2.5 * i / 25.0 + 1e-3, a2 = 1.3 * j / 13.0 + 1e-3;
-      const double edge = std::min({std::abs(std::abs(a2) - 1.0), std::abs(1.0 + a1 + a2),
-                                    std::abs(1.0 - a1 + a2)});
+      const double edge = std::min(
+          {std::abs(std::abs(a2) - 1.0), std::abs(1.0 + a1 + a2), std::abs(1.0 - a1 + a2)});
       if (edge < 1e-6) continue;
       EXPECT_EQ(biquad_is_stable(biquad_from_z(1.0, 0.0, 1.0, a1, a2)), triangle(a1, a2))
           << "a1 = " << a1 << ", a2 = " << a2;
@@ -752,9 +751,9 @@ TEST(Biquad, StabilityIsDecidedInDeltaForm) {
   }
   EXPECT_GT(checked, 1000);
   // Every section tustin_design makes is stable by this test.
-  for (const BiquadCascade& q : {design_ok(butterworth8(2.0 * kPi * 50.0), 1000.0),
-                                 design_ok(reference_q(), 10000.0),
-                                 design_ok(make_tf({10.0}, {1.0, 1.0}), 10000.0)}) {
+  for (const BiquadCascade& q :
+       {design_ok(butterworth8(2.0 * kPi * 50.0), 1000.0), design_ok(reference_q(), 10000.0),
+        design_ok(make_tf({10.0}, {1.0, 1.0}), 10000.0)}) {
     for (int i = 0; i < q.count; ++i) EXPECT_TRUE(biquad_is_stable(q.section[i])) << i;
   }
 }

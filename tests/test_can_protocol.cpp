@@ -7,12 +7,12 @@
 #include <random>
 #include <sstream>
 
+#include "closed_loop/sim_joint.hpp"
 #include "firmware/can/joint_node.hpp"
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
 #include "firmware/faults.hpp"
 #include "hal/loopback/loopback_bus.hpp"
-#include "closed_loop/sim_joint.hpp"
 #include "tools/can/can_text.hpp"
 
 namespace {
@@ -161,7 +161,8 @@ TEST(CanProtocol, BadFramesAreRejectedAndChangeNothing) {
   expect_rejected(0x081, {inf[0], inf[1], inf[2], inf[3], 0, 0, 0, 0}, ErrorReason::kNotFinite, 4);
   expect_rejected(0x081, {far[0], far[1], far[2], far[3], 0, 0, 0, 0}, ErrorReason::kOutOfRange, 5);
   expect_rejected(0x041, {7}, ErrorReason::kOutOfRange, 6);
-  expect_rejected(0x441, {0, 0, 0, 0, 0, 0, 0, 0}, ErrorReason::kUnknownFunction, 7);  // telemetry id
+  expect_rejected(0x441, {0, 0, 0, 0, 0, 0, 0, 0}, ErrorReason::kUnknownFunction,
+                  7);  // telemetry id
   // Another node's setpoint: normal traffic, counted, not answered.
   rig.host->send(hal::CanFrame{0x082, false, false, 8, {0, 0, 0, 0x3F, 0, 0, 0, 0}, 0});
   rig.tick();
@@ -192,7 +193,7 @@ TEST(CanProtocol, ParametersAreReadAndWrittenWithAnAcknowledge) {
   EXPECT_FLOAT_EQ(rig.joint.servo.config.pid.kp, 30.0f);
   const auto negative = f32(-1.0f);
   rig.send(0x1C1, {2, 0, negative[0], negative[1], negative[2], negative[3]});  // kd = -1
-  EXPECT_FLOAT_EQ(ack_value(rig, 2, status), 4.0f);  // old value stays
+  EXPECT_FLOAT_EQ(ack_value(rig, 2, status), 4.0f);                             // old value stays
   EXPECT_EQ(status, static_cast<int>(ParamStatus::kBadValue));
   rig.send(0x181, {14, 0});  // PARAM_READ servo.rate_Hz
   EXPECT_FLOAT_EQ(ack_value(rig, 14, status), 10000.0f);
@@ -267,8 +268,7 @@ TEST(CanProtocol, RandomFramesNeverCorruptTheSetpoint) {
     for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
     const std::uint32_t accepted_before = rig.node.frames_accepted;
     joint_node_handle(rig.node, rig.joint.servo, f, *rig.joint_port);
-    const bool position_accepted = rig.node.frames_accepted != accepted_before &&
-                                   f.id == 0x081;
+    const bool position_accepted = rig.node.frames_accepted != accepted_before && f.id == 0x081;
     if (position_accepted) std::memcpy(&last_theta, f.data, 4);
     ASSERT_EQ(rig.joint.servo.position_setpoint.theta_rad, last_theta) << "frame " << i;
     ASSERT_TRUE(std::isfinite(rig.joint.servo.position_setpoint.theta_rad));

@@ -39,7 +39,7 @@ TEST(Cia402Master, BringUpFramesByteByByte) {
   ASSERT_EQ(out.size(), 1u);
   expect_frame(out[0], 0x000, {0x81, 0x01});  // NMT reset node 1
   out = b.tick();
-  EXPECT_TRUE(out.empty());                   // waiting for the boot-up
+  EXPECT_TRUE(out.empty());  // waiting for the boot-up
   out = b.reply(heartbeat_frame(1, NmtState::kBootUp));
   ASSERT_EQ(out.size(), 1u);
   expect_frame(out[0], 0x601, {0x40, 0x00, 0x10, 0x00, 0, 0, 0, 0});  // upload 0x1000
@@ -55,11 +55,11 @@ TEST(Cia402Master, BringUpFramesByteByByte) {
   out = b.reply(sdo_upload_response(1, 0x6061, 0, 10, 1));
   ASSERT_EQ(out.size(), 1u);
   expect_frame(out[0], 0x601, {0x40, 0x76, 0x60, 0x00, 0, 0, 0, 0});  // upload 0x6076
-  out = b.reply(sdo_upload_response(1, 0x6076, 0, 50000, 4));        // 50 N·m
+  out = b.reply(sdo_upload_response(1, 0x6076, 0, 50000, 4));         // 50 N·m
   ASSERT_EQ(out.size(), 3u);
-  expect_frame(out[0], 0x000, {0x01, 0x01});                          // NMT start node 1
-  expect_frame(out[1], 0x201, {0x00, 0x00, 0x00, 0x00});              // RPDO: disable voltage
-  expect_frame(out[2], 0x080, {});                                    // SYNC
+  expect_frame(out[0], 0x000, {0x01, 0x01});              // NMT start node 1
+  expect_frame(out[1], 0x201, {0x00, 0x00, 0x00, 0x00});  // RPDO: disable voltage
+  expect_frame(out[2], 0x080, {});                        // SYNC
   EXPECT_FLOAT_EQ(b.master.rated_torque_Nm(), 50.0f);
   EXPECT_EQ(b.master.phase(), MasterPhase::kStart);
 
@@ -84,10 +84,9 @@ void script_to_setup_step(ScriptBench& b, int steps) {
   b.master.start();
   b.tick();
   b.reply(heartbeat_frame(1, NmtState::kBootUp));
-  const CanFrame answers[] = {sdo_upload_response(1, 0x1000, 0, 0x00020192, 4),
-                              sdo_download_response(1, 0x1017, 0),
-                              sdo_download_response(1, 0x6060, 0),
-                              sdo_upload_response(1, 0x6061, 0, 10, 1)};
+  const CanFrame answers[] = {
+      sdo_upload_response(1, 0x1000, 0, 0x00020192, 4), sdo_download_response(1, 0x1017, 0),
+      sdo_download_response(1, 0x6060, 0), sdo_upload_response(1, 0x6061, 0, 10, 1)};
   for (int i = 0; i < steps; ++i) b.reply(answers[i]);
 }
 
@@ -127,7 +126,7 @@ TEST(Cia402Master, SetupSdoTimeoutAbortsWith05040000) {
 TEST(Cia402Master, WrongModeDisplayOrNoBootUpFail) {
   {
     ScriptBench b;
-    script_to_setup_step(b, 3);  // the master now reads 0x6061
+    script_to_setup_step(b, 3);                        // the master now reads 0x6061
     b.reply(sdo_upload_response(1, 0x6061, 0, 8, 1));  // CSP, not CST
     EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kMode));
   }

@@ -48,8 +48,8 @@ TEST(Cia402State, ControlwordSequenceTowardEachRequest) {
   EXPECT_EQ(controlword_for(PowerState::kReadyToSwitchOn, en), 0x07);   // switch on
   EXPECT_EQ(controlword_for(PowerState::kSwitchedOn, en), 0x0F);        // enable operation
   EXPECT_EQ(controlword_for(PowerState::kOperationEnabled, en), 0x0F);
-  EXPECT_EQ(controlword_for(PowerState::kQuickStopActive, en), 0x0F);   // T16
-  EXPECT_EQ(controlword_for(PowerState::kFault, en), 0x00);             // bit 7 low before a reset
+  EXPECT_EQ(controlword_for(PowerState::kQuickStopActive, en), 0x0F);  // T16
+  EXPECT_EQ(controlword_for(PowerState::kFault, en), 0x00);            // bit 7 low before a reset
   EXPECT_EQ(controlword_for(PowerState::kOperationEnabled, DriveRequest::kSwitchedOn), 0x07);
   EXPECT_EQ(controlword_for(PowerState::kOperationEnabled, DriveRequest::kQuickStop), 0x02);
   EXPECT_EQ(controlword_for(PowerState::kOperationEnabled, DriveRequest::kVoltageDisabled), 0x00);

@@ -81,8 +81,8 @@ TEST(DesignQ, WeightedNormOfTheReturnedQEqualsGamma) {
   const QDesign& d = reference_design();
   EXPECT_TRUE(is_stable(d.q.den));
   EXPECT_TRUE(is_proper(d.q));
-  const double norm = weighted_norm(reference_spec().h, reference_spec().w1,
-                                    reference_spec().w2, d.q);
+  const double norm =
+      weighted_norm(reference_spec().h, reference_spec().w1, reference_spec().w2, d.q);
   EXPECT_EQ(norm, d.weighted_norm_grid);
   EXPECT_NEAR(norm, d.hinf.gamma, 0.01 * d.hinf.gamma);
   EXPECT_GE(norm, d.hinf.gamma * (1.0 - 0.01));
@@ -100,8 +100,7 @@ TEST(DesignQ, CostIsFlatAtTheOptimum) {
   const DesignSpec& s = reference_spec();
   for (double w : frequency_grid()) {
     if (w > 1e5) break;
-    EXPECT_NEAR(weighted_cost(s.h, s.w1, s.w2, d.q, w) / d.hinf.gamma, 1.0,
-                w <= 1e3 ? 1e-4 : 1e-3)
+    EXPECT_NEAR(weighted_cost(s.h, s.w1, s.w2, d.q, w) / d.hinf.gamma, 1.0, w <= 1e3 ? 1e-4 : 1e-3)
         << w;
   }
 }
@@ -141,14 +140,14 @@ TEST(DesignQ, Rejections) {
   expect_rejected(std::string(kReferenceSpec) + "W2: {num: [0.01], den: [1e-4, 1]}\n", "W2");
   expect_rejected(std::string(kReferenceSpec) + "W2: {num: [1, 0.01], den: [1]}\n", "W2");
   expect_rejected("H: {num: [-5.014, .nan], den: [1, 35.59, 604]}\n" + g, "H.num");
-  expect_rejected(g, "H");                                              // missing H
+  expect_rejected(g, "H");  // missing H
   expect_rejected(std::string(kReferenceSpec) + "W3: {num: [1], den: [1]}\n", "W3");
   expect_rejected("H: {num: [578], den: [1, 35.59, 604], gain: 2}\n" + g, "H.gain");
   expect_rejected(std::string(kReferenceSpec) + "rate_Hz: -1\n", "rate_Hz");
   expect_rejected(std::string(kReferenceSpec) + "freqs_rad_s: [1, .inf]\n", "freqs_rad_s");
   expect_rejected(std::string(kReferenceSpec) + "W1: {num: [1], den: [1, 1]}\n", "G");
   expect_rejected("H: {num: [578], den: [1, 35.59, 604]}\n", "W1");  // neither W1 nor G
-  expect_rejected("H: {num: [1, 2, 3], den: [1, 1]}\n" + g, "H");   // improper
+  expect_rejected("H: {num: [1, 2, 3], den: [1, 1]}\n" + g, "H");    // improper
   expect_rejected("H: {num: [1], den: [1]}\nW1: {num: [1], den: [1]}\nW2: {num: [1], den: [1]}\n",
                   "H");  // no state at all
 }
@@ -185,9 +184,8 @@ TEST(DesignQ, CommandWritesQYamlOnlyForAGoodSpec) {
   std::ofstream(spec) << kReferenceSpec;
   QDesign d;
   const std::string json = run_design_q(spec.string(), out.string(), &d);
-  for (const char* key : {"\"gamma\"", "\"q\"", "\"sos\"", "\"chi_dB\"", "\"poles\"",
-                          "\"zeros\"", "\"dc_gain\"", "\"weighted_norm_grid\"",
-                          "\"sos_max_error\""})
+  for (const char* key : {"\"gamma\"", "\"q\"", "\"sos\"", "\"chi_dB\"", "\"poles\"", "\"zeros\"",
+                          "\"dc_gain\"", "\"weighted_norm_grid\"", "\"sos_max_error\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   const YAML::Node q = YAML::LoadFile(out.string());
   ASSERT_TRUE(q["q_filter"]);

@@ -93,7 +93,8 @@ TEST(Disturbance, JtfLowersTheErrorAndRunsAreDeterministic) {
   EXPECT_LT(one.rms_error_rad, off.rms_error_rad);
   EXPECT_GT(off.rms_tau_joint_Nm, 5.0);  // the dynamometer is really pushing (10 N·m RMS)
   EXPECT_EQ(to_json(one), to_json(again));
-  EXPECT_EQ(one.ticks, 100000u + static_cast<unsigned>(default_rig_config().servo.sensor.autozero_samples));
+  EXPECT_EQ(one.ticks,
+            100000u + static_cast<unsigned>(default_rig_config().servo.sensor.autozero_samples));
 }
 
 TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {

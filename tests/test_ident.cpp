@@ -188,7 +188,8 @@ const SimIdentification& sim_identification() {
     jtf::closed_loop::ExperimentOptions o;
     o.seconds = 200.0;
     o.seed = 1;
-    SimIdentification s{jtf::closed_loop::run_experiment("disturbance", rig_with("off"), o), {}, {}};
+    SimIdentification s{
+        jtf::closed_loop::run_experiment("disturbance", rig_with("off"), o), {}, {}};
     o.seed = 2;
     s.run1 = jtf::closed_loop::run_experiment("disturbance", rig_with("one"), o);
     IdentOptions options;

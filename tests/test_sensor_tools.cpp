@@ -58,7 +58,8 @@ TEST(Calibrate, RejectsDataWithoutABendingPartOrTooShort) {
   const std::vector<double> torque{0, 1, 2}, bending{0, 0, 0}, v{0, 0.03, 0.06};
   EXPECT_THROW(calibrate(torque, bending, v), InputError);
   std::vector<double> t2(100), b2(100, 0.0), v2(100);
-  for (int i = 0; i < 100; ++i) t2[static_cast<std::size_t>(i)] = i, v2[static_cast<std::size_t>(i)] = 0.03 * i;
+  for (int i = 0; i < 100; ++i)
+    t2[static_cast<std::size_t>(i)] = i, v2[static_cast<std::size_t>(i)] = 0.03 * i;
   EXPECT_THROW(calibrate(t2, b2, v2), InputError);  // no bending rows
 }
 

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "closed_loop/sim_joint.hpp"
 #include "common/constants.hpp"
 #include "firmware/faults.hpp"
-#include "closed_loop/sim_joint.hpp"
 
 namespace {
 

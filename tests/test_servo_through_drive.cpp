@@ -72,8 +72,7 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
     if (start_tick >= 0) {
       const bool ramp = t < 1.0;
       const double w = ramp ? 0.2 : 0.0;
-      const PositionSetpoint sp{static_cast<float>(0.2 * std::fmin(1.0, t)),
-                                static_cast<float>(w),
+      const PositionSetpoint sp{static_cast<float>(0.2 * std::fmin(1.0, t)), static_cast<float>(w),
                                 static_cast<float>(ramp ? 8.0 * w + 0.1 : 0.0)};
       servo_set_position(d.servo, sp);
       servo_set_position(j.servo, sp);
@@ -86,8 +85,10 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
     servo_tick(j.servo, j.hal);
     j.plant.advance(kDt);
 
-    max_diff = std::fmax(max_diff, std::fabs(d.b.plant.theta_load_rad() - j.plant.theta_load_rad()));
-    if (t > 5.0) max_tail_error = std::fmax(max_tail_error, std::fabs(d.b.plant.theta_load_rad() - 0.2));
+    max_diff =
+        std::fmax(max_diff, std::fabs(d.b.plant.theta_load_rad() - j.plant.theta_load_rad()));
+    if (t > 5.0)
+      max_tail_error = std::fmax(max_tail_error, std::fabs(d.b.plant.theta_load_rad() - 0.2));
   }
   ASSERT_GE(start_tick, 0);
   EXPECT_LT(start_tick, 1100);  // the auto-zero (1000 samples) is the wait, not the drive
@@ -100,8 +101,9 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
   EXPECT_TRUE(d.b.master.available());
   // The drive reports the torque holding the link: m g l sin(0.2) = 3.51 N·m (70 per mille).
   EXPECT_NEAR(d.b.master.torque_actual_Nm(), 7.2 * 9.81 * 0.25 * std::sin(0.2), 0.1);
-  std::printf("hold 0.2 rad: error %.3e rad at the end (direct %.3e), max |drive - direct| %.2e rad\n",
-              d.b.plant.theta_load_rad() - 0.2, j.plant.theta_load_rad() - 0.2, max_diff);
+  std::printf(
+      "hold 0.2 rad: error %.3e rad at the end (direct %.3e), max |drive - direct| %.2e rad\n",
+      d.b.plant.theta_load_rad() - 0.2, j.plant.theta_load_rad() - 0.2, max_diff);
 }
 
 }  // namespace

@@ -92,7 +92,8 @@ TEST(MasterWithSimDrive, DriveFaultIsReportedZeroCommandedAndFaultResetRecovers)
   b.seen.clear();
   b.step(2);
   EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kDrive));
-  EXPECT_STREQ(cia402::to_string(lowest_bit<cia402::MasterFault>(b.master.faults())), "drive fault");
+  EXPECT_STREQ(cia402::to_string(lowest_bit<cia402::MasterFault>(b.master.faults())),
+               "drive fault");
   EXPECT_FALSE(b.master.available());
   EXPECT_EQ(b.master.last_emcy_code(), 0x2310);
   EXPECT_EQ(b.master.last_target_torque(), 0);
@@ -207,7 +208,8 @@ TEST(MasterWithSimDrive, ADriveThatRebootsIsAFault) {
   ASSERT_GT(b.bring_up(50), 0);
   b.spy->send(nmt_frame(NmtCommand::kResetNode, 1));  // someone else resets the drive
   b.step(2);
-  EXPECT_EQ(b.master.faults() & bit(cia402::MasterFault::kNmtState), bit(cia402::MasterFault::kNmtState));
+  EXPECT_EQ(b.master.faults() & bit(cia402::MasterFault::kNmtState),
+            bit(cia402::MasterFault::kNmtState));
   EXPECT_FALSE(b.master.available());
 }
 

@@ -40,30 +40,39 @@ bool DrivePowerMachine::on_controlword(std::uint16_t cw) {
       if (c == Command::kShutdown) state_ = PowerState::kReadyToSwitchOn;  // T2
       break;
     case PowerState::kReadyToSwitchOn:
-      if (c == Command::kSwitchOn) state_ = PowerState::kSwitchedOn;               // T3
-      else if (c == Command::kEnableOperation) state_ = PowerState::kOperationEnabled;  // T3+T4
+      if (c == Command::kSwitchOn)
+        state_ = PowerState::kSwitchedOn;  // T3
+      else if (c == Command::kEnableOperation)
+        state_ = PowerState::kOperationEnabled;  // T3+T4
       else if (c == Command::kDisableVoltage || c == Command::kQuickStop)
-        state_ = PowerState::kSwitchOnDisabled;                                    // T7
+        state_ = PowerState::kSwitchOnDisabled;  // T7
       break;
     case PowerState::kSwitchedOn:
-      if (c == Command::kEnableOperation) state_ = PowerState::kOperationEnabled;  // T4
-      else if (c == Command::kShutdown) state_ = PowerState::kReadyToSwitchOn;     // T6
+      if (c == Command::kEnableOperation)
+        state_ = PowerState::kOperationEnabled;  // T4
+      else if (c == Command::kShutdown)
+        state_ = PowerState::kReadyToSwitchOn;  // T6
       else if (c == Command::kDisableVoltage || c == Command::kQuickStop)
-        state_ = PowerState::kSwitchOnDisabled;                                    // T10
+        state_ = PowerState::kSwitchOnDisabled;  // T10
       break;
     case PowerState::kOperationEnabled:
-      if (c == Command::kSwitchOn) state_ = PowerState::kSwitchedOn;               // T5
-      else if (c == Command::kShutdown) state_ = PowerState::kReadyToSwitchOn;     // T8
-      else if (c == Command::kDisableVoltage) state_ = PowerState::kSwitchOnDisabled;  // T9
-      else if (c == Command::kQuickStop) state_ = PowerState::kQuickStopActive;    // T11
+      if (c == Command::kSwitchOn)
+        state_ = PowerState::kSwitchedOn;  // T5
+      else if (c == Command::kShutdown)
+        state_ = PowerState::kReadyToSwitchOn;  // T8
+      else if (c == Command::kDisableVoltage)
+        state_ = PowerState::kSwitchOnDisabled;  // T9
+      else if (c == Command::kQuickStop)
+        state_ = PowerState::kQuickStopActive;  // T11
       break;
     case PowerState::kQuickStopActive:
       // Quick stop option code 6 (0x605A): stay in quick stop active after stopping.
-      if (c == Command::kEnableOperation) state_ = PowerState::kOperationEnabled;  // T16
-      else if (c == Command::kDisableVoltage) state_ = PowerState::kSwitchOnDisabled;  // T12
+      if (c == Command::kEnableOperation)
+        state_ = PowerState::kOperationEnabled;  // T16
+      else if (c == Command::kDisableVoltage)
+        state_ = PowerState::kSwitchOnDisabled;  // T12
       break;
-    default:
-      break;
+    default: break;
   }
   return false;
 }

@@ -11,7 +11,6 @@ namespace {
 
 using namespace jtf::canopen;
 
-
 std::int16_t saturate_i16(double v) {
   return static_cast<std::int16_t>(std::lround(std::clamp(v, -32768.0, 32767.0)));
 }
@@ -90,7 +89,8 @@ void SimCia402Drive::on_sync() {
       static_cast<std::int64_t>(std::floor(plant_.theta_rotor_rad() * counts_per_rad));
   Tpdo1 t1;
   t1.statusword = power_.statusword();
-  t1.position_actual = static_cast<std::int32_t>(static_cast<std::uint32_t>(position));  // INT32 wraps
+  t1.position_actual =
+      static_cast<std::int32_t>(static_cast<std::uint32_t>(position));  // INT32 wraps
   t1.torque_actual = saturate_i16(plant_.tau_motor_Nm() / config_.rated_torque_Nm * 1000.0);
   send(encode_tpdo1(config_.node_id, t1));
   Tpdo2 t2;

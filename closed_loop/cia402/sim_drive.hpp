@@ -19,9 +19,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "closed_loop/cia402/drive_power.hpp"
 #include "firmware/cia402/canopen_frames.hpp"
 #include "hal/can.hpp"
-#include "closed_loop/cia402/drive_power.hpp"
 #include "sim/plant.hpp"
 
 namespace jtf::closed_loop::cia402 {
@@ -38,9 +38,9 @@ struct SimDriveConfig {
 };
 
 // EMCY error codes (CiA 301 / CiA 402) the drive sends.
-inline constexpr std::uint16_t kEmcyNoError = 0x0000;           // error reset
-inline constexpr std::uint16_t kEmcyOvercurrent = 0x2310;       // continuous over-current
-inline constexpr std::uint16_t kEmcyCommunication = 0x8100;     // communication, generic
+inline constexpr std::uint16_t kEmcyNoError = 0x0000;        // error reset
+inline constexpr std::uint16_t kEmcyOvercurrent = 0x2310;    // continuous over-current
+inline constexpr std::uint16_t kEmcyCommunication = 0x8100;  // communication, generic
 
 class SimCia402Drive {
  public:
@@ -62,13 +62,13 @@ class SimCia402Drive {
   std::int8_t mode_of_operation() const { return mode_; }
   std::uint16_t heartbeat_ms() const { return heartbeat_ms_; }
   std::int16_t target_torque() const { return target_torque_; }  // latched at the last SYNC
-  double motor_command_Nm() const { return motor_command_Nm_; }    // what the plant gets
+  double motor_command_Nm() const { return motor_command_Nm_; }  // what the plant gets
   std::uint32_t syncs() const { return syncs_; }
   std::uint32_t boot_ups() const { return boot_ups_; }
 
  private:
-  void boot();                          // boot-up message, pre-operational
-  void reset_application();             // NMT reset node: every object to its default
+  void boot();               // boot-up message, pre-operational
+  void reset_application();  // NMT reset node: every object to its default
   void on_nmt(canopen::NmtCommand command);
   void on_sync();
   void serve_sdo(const canopen::SdoMessage& request);  // sim_drive_sdo.cpp
@@ -86,7 +86,7 @@ class SimCia402Drive {
   bool heartbeat_stopped_ = false;
   double heartbeat_elapsed_s_ = 0.0;
   std::int8_t mode_ = 0;
-  canopen::Rpdo1 rpdo_;                 // the latest RPDO1, acted on at the next SYNC
+  canopen::Rpdo1 rpdo_;  // the latest RPDO1, acted on at the next SYNC
   bool rpdo_pending_ = false;
   std::int16_t target_torque_ = 0;
   double motor_command_Nm_ = 0.0;

@@ -17,12 +17,12 @@ struct Object {
 // The object dictionary: false for an object the drive does not have.
 bool find_object(std::uint16_t index, Object& o) {
   switch (index) {
-    case kObjDeviceType: o = {4, false}; return true;         // UINT32
-    case kObjHeartbeatProducer: o = {2, true}; return true;   // UINT16 ms
-    case kObjStatusword: o = {2, false}; return true;         // UINT16
-    case kObjModesOfOperation: o = {1, true}; return true;    // INT8
-    case kObjModesDisplay: o = {1, false}; return true;       // INT8
-    case kObjRatedTorque: o = {4, false}; return true;        // UINT32 mN·m
+    case kObjDeviceType: o = {4, false}; return true;        // UINT32
+    case kObjHeartbeatProducer: o = {2, true}; return true;  // UINT16 ms
+    case kObjStatusword: o = {2, false}; return true;        // UINT16
+    case kObjModesOfOperation: o = {1, true}; return true;   // INT8
+    case kObjModesDisplay: o = {1, false}; return true;      // INT8
+    case kObjRatedTorque: o = {4, false}; return true;       // UINT32 mN·m
     default: return false;
   }
 }

@@ -1,8 +1,8 @@
 #include "closed_loop/linux/drive.hpp"
 
+#include "closed_loop/cia402/sim_drive.hpp"
 #include "firmware/cia402/cia402_master.hpp"
 #include "hal/linux/socketcan.hpp"
-#include "closed_loop/cia402/sim_drive.hpp"
 
 namespace jtf::closed_loop {
 namespace {
@@ -66,8 +66,7 @@ class CanopenDrive final : public Drive {
 
 }  // namespace
 
-std::unique_ptr<Drive> make_drive(const std::string& spec, SimJoint& joint,
-                                  std::string& error) {
+std::unique_ptr<Drive> make_drive(const std::string& spec, SimJoint& joint, std::string& error) {
   if (spec == "sim") return std::make_unique<SimDrive>(joint);
   const std::string prefix = "canopen:";
   if (spec.rfind(prefix, 0) == 0 && spec.size() > prefix.size()) {

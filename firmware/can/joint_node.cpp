@@ -96,7 +96,8 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
     return;
   }
   const FrameSpec* spec = find_frame(function);
-  if (spec == nullptr || !spec->to_joint) return reject(node, bus, ErrorReason::kUnknownFunction, function);
+  if (spec == nullptr || !spec->to_joint)
+    return reject(node, bus, ErrorReason::kUnknownFunction, function);
   if (frame.dlc != spec->length) return reject(node, bus, ErrorReason::kLength, function);
   ErrorReason reason{};
   if (!check_fields(*spec, frame.data, reason)) return reject(node, bus, reason, function);
@@ -118,9 +119,9 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
       break;
     }
     case Function::kPositionSetpoint:
-      result = servo_set_position(servo, {decode_field(spec->fields[0], d),
-                                          decode_field(spec->fields[1], d),
-                                          decode_field(spec->fields[2], d)});
+      result = servo_set_position(
+          servo, {decode_field(spec->fields[0], d), decode_field(spec->fields[1], d),
+                  decode_field(spec->fields[2], d)});
       break;
     case Function::kTorqueSetpoint:
       result = servo_set_torque(servo, decode_field(spec->fields[0], d));
@@ -128,9 +129,7 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
     case Function::kJtf:
       result = servo_set_jtf(servo, d[0] == static_cast<std::uint8_t>(JtfCommand::kOn));
       break;
-    case Function::kClearFaults:
-      servo_clear_faults(servo);
-      break;
+    case Function::kClearFaults: servo_clear_faults(servo); break;
     case Function::kParamRead: {
       const Param param = param_of(decode_field(spec->fields[0], d));
       float value = 0.0f;
@@ -154,8 +153,7 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
           0.0f);
       break;
     }
-    default:
-      return reject(node, bus, ErrorReason::kUnknownFunction, function);
+    default: return reject(node, bus, ErrorReason::kUnknownFunction, function);
   }
   if (result != CommandResult::kOk) return reject(node, bus, ErrorReason::kRefused, function);
   ++node.frames_accepted;

@@ -18,10 +18,10 @@ using SaveConfigFn = bool (*)(void* context, const Servo& servo, const JointNode
 
 struct JointNode {
   std::uint8_t node_id = 1;
-  float telemetry_rate_Hz = 100.0f;   // 0: off
-  float heartbeat_rate_Hz = 10.0f;    // 0: off
+  float telemetry_rate_Hz = 100.0f;      // 0: off
+  float heartbeat_rate_Hz = 10.0f;       // 0: off
   Mode selected_mode = Mode::kPosition;  // what "enable" starts
-  BiquadCascade pending_q;            // Q biquads written over CAN, until q.commit
+  BiquadCascade pending_q;               // Q biquads written over CAN, until q.commit
 
   std::uint32_t ticks_to_telemetry = 0, ticks_to_heartbeat = 0;
   std::uint16_t heartbeat_sequence = 0;
@@ -40,8 +40,7 @@ inline constexpr int kMaxFramesPerTick = 16;  // bound on the work of joint_node
 bool joint_node_init(JointNode& node, std::uint8_t node_id, const Servo& servo);
 
 // One received frame.
-void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame,
-                       hal::CanBus& bus);
+void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame, hal::CanBus& bus);
 
 // Once per servo tick: at most kMaxFramesPerTick received frames, then telemetry and heartbeat
 // when due.

@@ -14,16 +14,16 @@ enum class Function : std::uint8_t {
   kSetMode = 0x01,           // enable / disable / select mode
   kPositionSetpoint = 0x02,  // theta_d, velocity and torque feedforward
   kTorqueSetpoint = 0x03,
-  kJtf = 0x04,               // JTF on / off
+  kJtf = 0x04,  // JTF on / off
   kClearFaults = 0x05,
   kParamRead = 0x06,
   kParamWrite = 0x07,
   kSaveConfig = 0x08,
   // joint -> host
   kParamAck = 0x10,
-  kTelemetryMotion = 0x11,   // theta, omega
-  kTelemetryTorque = 0x12,   // tau_J, tau_Md
-  kTelemetryState = 0x13,    // tau_S (raw), mode, fault bits
+  kTelemetryMotion = 0x11,  // theta, omega
+  kTelemetryTorque = 0x12,  // tau_J, tau_Md
+  kTelemetryState = 0x13,   // tau_S (raw), mode, fault bits
   kHeartbeat = 0x14,
   kError = 0x15,
 };
@@ -141,12 +141,12 @@ inline constexpr ValueName kModeNames[] = {
 
 struct FieldSpec {
   const char* name;
-  std::uint8_t offset;   // byte offset, little endian
+  std::uint8_t offset;  // byte offset, little endian
   FieldType type;
-  float scale;           // physical = raw * scale (1 for floats and plain integers)
-  const char* unit;      // SI
-  float min, max;        // accepted physical range (host -> joint fields)
-  FieldValues values;    // names of its values, if any
+  float scale;         // physical = raw * scale (1 for floats and plain integers)
+  const char* unit;    // SI
+  float min, max;      // accepted physical range (host -> joint fields)
+  FieldValues values;  // names of its values, if any
 };
 
 inline constexpr int kMaxFields = 6;
@@ -154,8 +154,8 @@ inline constexpr int kMaxFields = 6;
 struct FrameSpec {
   Function function;
   const char* name;
-  bool to_joint;         // direction
-  std::uint8_t length;   // exact DLC
+  bool to_joint;        // direction
+  std::uint8_t length;  // exact DLC
   int field_count;
   FieldSpec fields[kMaxFields];
   const char* doc;

@@ -15,9 +15,7 @@ CanFrame frame(std::uint32_t id, std::uint8_t dlc) {
 }
 
 // A data frame on a standard identifier (no RTR, no extended ID).
-bool plain(const CanFrame& f, std::uint32_t id) {
-  return f.id == id && !f.extended && !f.rtr;
-}
+bool plain(const CanFrame& f, std::uint32_t id) { return f.id == id && !f.extended && !f.rtr; }
 
 void put_u16(std::uint8_t* p, std::uint16_t v) {
   p[0] = static_cast<std::uint8_t>(v & 0xFFu);
@@ -52,8 +50,7 @@ std::uint8_t expedited_command(std::uint8_t cs, std::uint8_t size) {
   return static_cast<std::uint8_t>(cs | (n << 2) | kExpedited | kSizeIndicated);
 }
 
-CanFrame sdo_frame(std::uint32_t cob, std::uint8_t command, std::uint16_t index,
-                   std::uint8_t sub) {
+CanFrame sdo_frame(std::uint32_t cob, std::uint8_t command, std::uint16_t index, std::uint8_t sub) {
   CanFrame f = frame(cob, 8);
   f.data[0] = command;
   put_u16(&f.data[1], index);
@@ -72,8 +69,8 @@ std::uint32_t masked(std::uint32_t value, std::uint8_t size) {
 // Common part of both directions; `cs_data` is the specifier of an expedited data transfer
 // (download request / upload response), `cs_plain` the one without data (upload request /
 // download response).
-bool decode_sdo(const CanFrame& f, std::uint32_t cob, std::uint8_t cs_data,
-                std::uint8_t cs_plain, SdoKind data_kind, SdoKind plain_kind, SdoMessage& m) {
+bool decode_sdo(const CanFrame& f, std::uint32_t cob, std::uint8_t cs_data, std::uint8_t cs_plain,
+                SdoKind data_kind, SdoKind plain_kind, SdoMessage& m) {
   if (!plain(f, cob) || f.dlc != 8) return false;
   m = SdoMessage{};
   m.command = f.data[0];
@@ -111,12 +108,15 @@ CanFrame nmt_frame(NmtCommand command, std::uint8_t node) {
 bool decode_nmt(const CanFrame& f, NmtCommand& command, std::uint8_t& node) {
   if (!plain(f, kCobNmt) || f.dlc != 2) return false;
   switch (f.data[0]) {
-    case 0x01: case 0x02: case 0x80: case 0x81: case 0x82:
+    case 0x01:
+    case 0x02:
+    case 0x80:
+    case 0x81:
+    case 0x82:
       command = static_cast<NmtCommand>(f.data[0]);
       node = f.data[1];
       return true;
-    default:
-      return false;
+    default: return false;
   }
 }
 

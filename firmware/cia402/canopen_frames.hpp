@@ -50,28 +50,28 @@ enum class NmtState : std::uint8_t {
 };
 
 // SDO abort codes (CiA 301 7.2.4.3.17) used here.
-inline constexpr std::uint32_t kAbortTimeout = 0x05040000;             // SDO protocol timed out
-inline constexpr std::uint32_t kAbortBadCommand = 0x05040001;          // command specifier invalid
-inline constexpr std::uint32_t kAbortWriteOnly = 0x06010001;           // read of a write-only object
-inline constexpr std::uint32_t kAbortReadOnly = 0x06010002;            // write to a read-only object
-inline constexpr std::uint32_t kAbortNoObject = 0x06020000;            // object does not exist
-inline constexpr std::uint32_t kAbortLengthMismatch = 0x06070010;      // data type / length
-inline constexpr std::uint32_t kAbortNoSubindex = 0x06090011;          // sub-index does not exist
-inline constexpr std::uint32_t kAbortValueRange = 0x06090030;          // value range exceeded
-inline constexpr std::uint32_t kAbortDeviceState = 0x08000022;         // not in this device state
+inline constexpr std::uint32_t kAbortTimeout = 0x05040000;         // SDO protocol timed out
+inline constexpr std::uint32_t kAbortBadCommand = 0x05040001;      // command specifier invalid
+inline constexpr std::uint32_t kAbortWriteOnly = 0x06010001;       // read of a write-only object
+inline constexpr std::uint32_t kAbortReadOnly = 0x06010002;        // write to a read-only object
+inline constexpr std::uint32_t kAbortNoObject = 0x06020000;        // object does not exist
+inline constexpr std::uint32_t kAbortLengthMismatch = 0x06070010;  // data type / length
+inline constexpr std::uint32_t kAbortNoSubindex = 0x06090011;      // sub-index does not exist
+inline constexpr std::uint32_t kAbortValueRange = 0x06090030;      // value range exceeded
+inline constexpr std::uint32_t kAbortDeviceState = 0x08000022;     // not in this device state
 
 // Object indices (CiA 301 communication profile, CiA 402 drive profile).
-inline constexpr std::uint16_t kObjDeviceType = 0x1000;        // UINT32, low word = profile 402
+inline constexpr std::uint16_t kObjDeviceType = 0x1000;         // UINT32, low word = profile 402
 inline constexpr std::uint16_t kObjHeartbeatProducer = 0x1017;  // UINT16, ms (0 = off)
-inline constexpr std::uint16_t kObjControlword = 0x6040;       // UINT16
-inline constexpr std::uint16_t kObjStatusword = 0x6041;        // UINT16
-inline constexpr std::uint16_t kObjModesOfOperation = 0x6060;  // INT8
-inline constexpr std::uint16_t kObjModesDisplay = 0x6061;      // INT8
-inline constexpr std::uint16_t kObjPositionActual = 0x6064;    // INT32, increments
-inline constexpr std::uint16_t kObjVelocityActual = 0x606C;    // INT32, increments/s
-inline constexpr std::uint16_t kObjTargetTorque = 0x6071;      // INT16, per mille of 0x6076
-inline constexpr std::uint16_t kObjRatedTorque = 0x6076;       // UINT32, mN·m
-inline constexpr std::uint16_t kObjTorqueActual = 0x6077;      // INT16, per mille of 0x6076
+inline constexpr std::uint16_t kObjControlword = 0x6040;        // UINT16
+inline constexpr std::uint16_t kObjStatusword = 0x6041;         // UINT16
+inline constexpr std::uint16_t kObjModesOfOperation = 0x6060;   // INT8
+inline constexpr std::uint16_t kObjModesDisplay = 0x6061;       // INT8
+inline constexpr std::uint16_t kObjPositionActual = 0x6064;     // INT32, increments
+inline constexpr std::uint16_t kObjVelocityActual = 0x606C;     // INT32, increments/s
+inline constexpr std::uint16_t kObjTargetTorque = 0x6071;       // INT16, per mille of 0x6076
+inline constexpr std::uint16_t kObjRatedTorque = 0x6076;        // UINT32, mN·m
+inline constexpr std::uint16_t kObjTorqueActual = 0x6077;       // INT16, per mille of 0x6076
 
 inline constexpr std::int8_t kModeCyclicSyncTorque = 10;  // CST (CiA 402 0x6060 value)
 inline constexpr std::uint16_t kDeviceProfile402 = 402;   // 0x0192
@@ -141,8 +141,8 @@ struct SdoMessage {
   std::uint8_t command = 0;  // the raw command byte
   std::uint16_t index = 0;
   std::uint8_t subindex = 0;
-  std::uint8_t size = 0;     // 1..4 data bytes for kDownload / kUploadResponse
-  std::uint32_t value = 0;   // data, zero-extended
+  std::uint8_t size = 0;    // 1..4 data bytes for kDownload / kUploadResponse
+  std::uint32_t value = 0;  // data, zero-extended
   std::uint32_t abort_code = 0;
 };
 

@@ -15,12 +15,12 @@ struct SetupStep {
   std::uint8_t size;
 };
 constexpr SetupStep kSetup[] = {
-    {true, kObjDeviceType, 0, 0},                    // 0x1000:00 device type (UINT32)
-    {false, kObjHeartbeatProducer, 0, 2},            // 0x1017:00 producer heartbeat time (UINT16)
-    {false, kObjModesOfOperation,                    // 0x6060:00 modes of operation (INT8) = CST
+    {true, kObjDeviceType, 0, 0},          // 0x1000:00 device type (UINT32)
+    {false, kObjHeartbeatProducer, 0, 2},  // 0x1017:00 producer heartbeat time (UINT16)
+    {false, kObjModesOfOperation,          // 0x6060:00 modes of operation (INT8) = CST
      static_cast<std::uint8_t>(kModeCyclicSyncTorque), 1},
-    {true, kObjModesDisplay, 0, 0},                  // 0x6061:00 modes of operation display
-    {true, kObjRatedTorque, 0, 0},                   // 0x6076:00 motor rated torque (UINT32 mN·m)
+    {true, kObjModesDisplay, 0, 0},  // 0x6061:00 modes of operation display
+    {true, kObjRatedTorque, 0, 0},   // 0x6076:00 motor rated torque (UINT32 mN·m)
 };
 constexpr std::uint8_t kSetupSteps = sizeof(kSetup) / sizeof(kSetup[0]);
 
@@ -111,8 +111,10 @@ void Cia402Master::fail(MasterFault fault) {
 
 void Cia402Master::send(const hal::CanFrame& frame) {
   const hal::CanStatus status = bus_.send(frame);
-  if (status == hal::CanStatus::kBusOff) fail(MasterFault::kBusOff);
-  else if (status != hal::CanStatus::kOk) ++tx_errors_;
+  if (status == hal::CanStatus::kBusOff)
+    fail(MasterFault::kBusOff);
+  else if (status != hal::CanStatus::kOk)
+    ++tx_errors_;
 }
 
 void Cia402Master::tick() {
@@ -148,9 +150,7 @@ void Cia402Master::tick() {
         fail(MasterFault::kBootTimeout);
       }
       break;
-    case MasterPhase::kConfigure:
-      configure_step();
-      break;
+    case MasterPhase::kConfigure: configure_step(); break;
     case MasterPhase::kStart:
       if (have_tpdo_) {
         phase_ = MasterPhase::kRun;
@@ -161,11 +161,8 @@ void Cia402Master::tick() {
         fail(MasterFault::kStartTimeout);
       }
       break;
-    case MasterPhase::kRun:
-      run_step();
-      break;
-    default:
-      break;
+    case MasterPhase::kRun: run_step(); break;
+    default: break;
   }
   if (cyclic_) send_cyclic();
 }
@@ -187,15 +184,18 @@ void Cia402Master::intake(const hal::CanFrame& frame) {
   if (!cyclic_) return;  // PDOs only count after NMT start
   Tpdo1 t1;
   Tpdo2 t2;
-  if (decode_tpdo1(frame, node, t1)) on_tpdo1(t1);
-  else if (decode_tpdo2(frame, node, t2)) velocity_counts_s_ = t2.velocity_actual;
+  if (decode_tpdo1(frame, node, t1))
+    on_tpdo1(t1);
+  else if (decode_tpdo2(frame, node, t2))
+    velocity_counts_s_ = t2.velocity_actual;
 }
 
 void Cia402Master::on_heartbeat(NmtState state) {
   heartbeat_ticks_ = 0;
   drive_nmt_ = state;
   if (state == NmtState::kBootUp) {
-    if (phase_ == MasterPhase::kWaitBoot) boot_seen_ = true;
+    if (phase_ == MasterPhase::kWaitBoot)
+      boot_seen_ = true;
     else if (phase_ == MasterPhase::kConfigure || phase_ == MasterPhase::kStart ||
              phase_ == MasterPhase::kRun)
       fail(MasterFault::kNmtState);  // the drive rebooted under us
@@ -249,8 +249,7 @@ void Cia402Master::configure_step() {
         if (v == 0) return fail(MasterFault::kDevice);
         rated_torque_Nm_ = static_cast<float>(v) * 0.001f;
         break;
-      default:
-        break;
+      default: break;
     }
     ++setup_step_;
     wait_ticks_ = 0;
@@ -264,8 +263,8 @@ void Cia402Master::configure_step() {
   }
   const SetupStep& s = kSetup[setup_step_];
   const std::uint32_t value = setup_step_ == 1 ? config_.heartbeat_producer_ms : s.value;
-  const bool sent = s.upload ? sdo_.upload(bus_, s.index, 0)
-                             : sdo_.download(bus_, s.index, 0, value, s.size);
+  const bool sent =
+      s.upload ? sdo_.upload(bus_, s.index, 0) : sdo_.download(bus_, s.index, 0, value, s.size);
   if (!sent && ++wait_ticks_ > config_.sdo_timeout_ticks) {  // the bus keeps refusing it
     sdo_abort_code_ = kAbortTimeout;
     sdo_abort_index_ = s.index;
@@ -299,8 +298,8 @@ void Cia402Master::send_cyclic() {
   Rpdo1 pdo;
   if (phase_ == MasterPhase::kRun) {
     const PowerState s = power_state();
-    pdo.controlword = reset_pending_ && s == PowerState::kFault ? kCwFaultReset
-                                                                : controlword_for(s, request_);
+    pdo.controlword =
+        reset_pending_ && s == PowerState::kFault ? kCwFaultReset : controlword_for(s, request_);
   } else {
     pdo.controlword = kCwDisableVoltage;
   }

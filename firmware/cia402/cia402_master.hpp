@@ -65,7 +65,15 @@ enum class MasterFault : std::uint16_t {
 };
 const char* to_string(MasterFault fault);
 
-enum class MasterPhase : std::uint8_t { kIdle, kReset, kWaitBoot, kConfigure, kStart, kRun, kFault };
+enum class MasterPhase : std::uint8_t {
+  kIdle,
+  kReset,
+  kWaitBoot,
+  kConfigure,
+  kStart,
+  kRun,
+  kFault
+};
 const char* to_string(MasterPhase phase);
 
 class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
@@ -122,15 +130,15 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
   MasterPhase phase_ = MasterPhase::kIdle;
   DriveRequest request_ = DriveRequest::kOperationEnabled;
   std::uint16_t faults_ = 0;
-  std::uint32_t wait_ticks_ = 0;     // in the current phase / step
+  std::uint32_t wait_ticks_ = 0;  // in the current phase / step
   std::uint8_t setup_step_ = 0;
   bool boot_seen_ = false;
-  bool cyclic_ = false;              // NMT start sent: RPDO + SYNC every tick
+  bool cyclic_ = false;  // NMT start sent: RPDO + SYNC every tick
   bool heartbeat_armed_ = false;
   std::uint32_t heartbeat_ticks_ = 0;
   std::uint32_t tpdo_ticks_ = 0;
   bool have_tpdo_ = false;
-  bool reset_pending_ = false;       // fault reset: bit 7 held high until the fault clears
+  bool reset_pending_ = false;  // fault reset: bit 7 held high until the fault clears
   std::uint32_t reset_ticks_ = 0;
 
   float commanded_Nm_ = 0.0f;

@@ -42,8 +42,7 @@ PowerState decode_statusword(std::uint16_t sw) {
 
 std::uint16_t controlword_for(PowerState state, DriveRequest request) {
   switch (request) {
-    case DriveRequest::kVoltageDisabled:
-      return kCwDisableVoltage;
+    case DriveRequest::kVoltageDisabled: return kCwDisableVoltage;
     case DriveRequest::kQuickStop:
       // From operation enabled: T11 to quick stop active; elsewhere T7/T10 to switch on
       // disabled. The command is the same.
@@ -54,16 +53,16 @@ std::uint16_t controlword_for(PowerState state, DriveRequest request) {
     case DriveRequest::kOperationEnabled: {
       const bool enable = request == DriveRequest::kOperationEnabled;
       switch (state) {
-        case PowerState::kSwitchOnDisabled: return kCwShutdown;   // T2
-        case PowerState::kReadyToSwitchOn: return kCwSwitchOn;    // T3
-        case PowerState::kSwitchedOn:                             // T4 or stay
-        case PowerState::kOperationEnabled:                       // stay or T5
+        case PowerState::kSwitchOnDisabled: return kCwShutdown;  // T2
+        case PowerState::kReadyToSwitchOn: return kCwSwitchOn;   // T3
+        case PowerState::kSwitchedOn:                            // T4 or stay
+        case PowerState::kOperationEnabled:                      // stay or T5
           return enable ? kCwEnableOperation : kCwSwitchOn;
-        case PowerState::kQuickStopActive:                        // T16 or T12
+        case PowerState::kQuickStopActive:  // T16 or T12
           return enable ? kCwEnableOperation : kCwDisableVoltage;
-        case PowerState::kNotReadyToSwitchOn:                     // T1 is the drive's own
-        case PowerState::kFaultReactionActive:                    // T14 is the drive's own
-        case PowerState::kFault:                                  // needs a fault reset
+        case PowerState::kNotReadyToSwitchOn:   // T1 is the drive's own
+        case PowerState::kFaultReactionActive:  // T14 is the drive's own
+        case PowerState::kFault:                // needs a fault reset
           return kCwDisableVoltage;
       }
       break;

@@ -25,7 +25,7 @@ inline constexpr std::uint16_t kSwSwitchedOn = 1u << 1;
 inline constexpr std::uint16_t kSwOperationEnabled = 1u << 2;
 inline constexpr std::uint16_t kSwFault = 1u << 3;
 inline constexpr std::uint16_t kSwVoltageEnabled = 1u << 4;
-inline constexpr std::uint16_t kSwQuickStop = 1u << 5;         // 0 = quick stop active
+inline constexpr std::uint16_t kSwQuickStop = 1u << 5;  // 0 = quick stop active
 inline constexpr std::uint16_t kSwSwitchOnDisabled = 1u << 6;
 inline constexpr std::uint16_t kSwWarning = 1u << 7;
 inline constexpr std::uint16_t kSwRemote = 1u << 9;
@@ -39,12 +39,13 @@ inline constexpr std::uint16_t kSwRemote = 1u << 9;
 PowerState decode_statusword(std::uint16_t statusword);
 
 // Controlword 0x6040 commands (CiA 402 6.4.1, table 28; bits 0-3 and 7).
-inline constexpr std::uint16_t kCwShutdown = 0x0006;          // -> ready to switch on
-inline constexpr std::uint16_t kCwSwitchOn = 0x0007;          // -> switched on (also: disable operation)
-inline constexpr std::uint16_t kCwEnableOperation = 0x000F;   // -> operation enabled
-inline constexpr std::uint16_t kCwDisableVoltage = 0x0000;    // -> switch on disabled
-inline constexpr std::uint16_t kCwQuickStop = 0x0002;         // -> quick stop active / switch on disabled
-inline constexpr std::uint16_t kCwFaultReset = 0x0080;        // rising edge of bit 7: fault -> switch on disabled
+inline constexpr std::uint16_t kCwShutdown = 0x0006;  // -> ready to switch on
+inline constexpr std::uint16_t kCwSwitchOn = 0x0007;  // -> switched on (also: disable operation)
+inline constexpr std::uint16_t kCwEnableOperation = 0x000F;  // -> operation enabled
+inline constexpr std::uint16_t kCwDisableVoltage = 0x0000;   // -> switch on disabled
+inline constexpr std::uint16_t kCwQuickStop = 0x0002;  // -> quick stop active / switch on disabled
+inline constexpr std::uint16_t kCwFaultReset =
+    0x0080;  // rising edge of bit 7: fault -> switch on disabled
 
 // What the master asks of the drive.
 enum class DriveRequest : std::uint8_t {

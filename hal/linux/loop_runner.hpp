@@ -16,7 +16,7 @@ class MonotonicClock final : public Clock {
 
 struct LoopOptions {
   double rate_Hz = 1000.0;
-  bool realtime = false;   // SCHED_FIFO at `priority` (needs CAP_SYS_NICE)
+  bool realtime = false;  // SCHED_FIFO at `priority` (needs CAP_SYS_NICE)
   int priority = 80;
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
 };

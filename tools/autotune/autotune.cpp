@@ -47,7 +47,8 @@ double weighted_error(const TransferFunction& g, const TransferFunction& h,
 
 }  // namespace
 
-closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig, const TransferFunction& q) {
+closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig,
+                                       const TransferFunction& q) {
   closed_loop::RigConfig out = rig;
   if (!make_continuous_tf(q.num.data(), static_cast<int>(q.num.size()), q.den.data(),
                           static_cast<int>(q.den.size()), out.servo.q_filter))
@@ -64,9 +65,11 @@ AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions
   closed_loop::ExperimentOptions run;
   run.seconds = o.ident_seconds;
   run.seed = 1;
-  const closed_loop::ExperimentResult q0 = run_experiment("disturbance", with_q_choice(ident_rig, "off"), run);
+  const closed_loop::ExperimentResult q0 =
+      run_experiment("disturbance", with_q_choice(ident_rig, "off"), run);
   run.seed = 2;
-  const closed_loop::ExperimentResult q1 = run_experiment("disturbance", with_q_choice(ident_rig, "one"), run);
+  const closed_loop::ExperimentResult q1 =
+      run_experiment("disturbance", with_q_choice(ident_rig, "one"), run);
   r.faults |= q0.faults | q1.faults;
   // 2. H and G.
   ident::IdentOptions io;
@@ -118,7 +121,8 @@ std::string autotune_json(const AutotuneResult& r) {
          "||G||_inf; the RMS error integrates |chi G|^2 against the disturbance spectrum (here a "
       << bandwidth
       << " Hz band). Q = 1 attenuates more where |H| ~ 1 (low frequency), the designed Q more "
-         "where Q = 1 amplifies (|H - 1| > 1 above ~20 rad/s); predicted_rms_ratio_designed_over_q1 "
+         "where Q = 1 amplifies (|H - 1| > 1 above ~20 rad/s); "
+         "predicted_rms_ratio_designed_over_q1 "
          "is that integral from the identified G and H (the linear model of the run)\""
       << ", \"faults\": " << r.faults << "}";
   return out.str();

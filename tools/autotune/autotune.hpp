@@ -11,10 +11,10 @@
 namespace jtf::tools {
 
 struct AutotuneOptions {
-  double ident_seconds = 200.0;      // each identification run
-  double ident_bandwidth_Hz = 5.0;   // the dynamometer's band for identification
-  int order_h = 2, order_g = 4;      // G of this sim has integral action: order 1 cannot fit it
-  double eval_seconds = 0.0;         // 0: the disturbance experiment's default (20 s)
+  double ident_seconds = 200.0;     // each identification run
+  double ident_bandwidth_Hz = 5.0;  // the dynamometer's band for identification
+  int order_h = 2, order_g = 4;     // G of this sim has integral action: order 1 cannot fit it
+  double eval_seconds = 0.0;        // 0: the disturbance experiment's default (20 s)
 };
 
 struct AutotuneResult {
@@ -22,7 +22,7 @@ struct AutotuneResult {
   DesignSpec spec;
   QDesign design;
   double rms_error_q0 = 0, rms_error_q1 = 0, rms_error_designed = 0;  // rad, default disturbance
-  std::uint16_t faults = 0;  // OR over every run
+  std::uint16_t faults = 0;                                           // OR over every run
 };
 
 AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions& options);
@@ -32,6 +32,7 @@ AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions
 std::string autotune_json(const AutotuneResult& result);
 
 // rig with the designed Q loaded (what jointd / the firmware would run).
-closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig, const TransferFunction& q);
+closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig,
+                                       const TransferFunction& q);
 
 }  // namespace jtf::tools

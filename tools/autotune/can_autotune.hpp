@@ -14,10 +14,10 @@ namespace jtf::tools {
 struct CanAutotuneOptions {
   std::string interface = "vcan0";
   int node = 1;
-  double seconds = 60.0;        // each recording
+  double seconds = 60.0;  // each recording
   int order_h = 2, order_g = 4;
-  double max_h_std = 0.05;      // ident's H band criterion (see ident.hpp)
-  double timeout_s = 2.0;       // for each acknowledge and for silent telemetry
+  double max_h_std = 0.05;  // ident's H band criterion (see ident.hpp)
+  double timeout_s = 2.0;   // for each acknowledge and for silent telemetry
 };
 
 struct CanAutotuneResult {

@@ -14,8 +14,10 @@ namespace {
 int bits_of(FieldType t) {
   switch (t) {
     case FieldType::kU8: return 8;
-    case FieldType::kU16: case FieldType::kI16: return 16;
-    case FieldType::kU32: case FieldType::kF32: return 32;
+    case FieldType::kU16:
+    case FieldType::kI16: return 16;
+    case FieldType::kU32:
+    case FieldType::kF32: return 32;
   }
   return 0;
 }
@@ -109,7 +111,8 @@ std::optional<Param> param_by_name(const std::string& name) {
 
 std::string dbc_text(std::uint8_t node) {
   std::ostringstream out;
-  out << "VERSION \"jtf robot bus, node " << int(node) << "\"\n\nNS_ :\n\nBS_:\n\nBU_: HOST JOINT\n";
+  out << "VERSION \"jtf robot bus, node " << int(node)
+      << "\"\n\nNS_ :\n\nBS_:\n\nBU_: HOST JOINT\n";
   std::ostringstream floats, values;
   for (const FrameSpec& f : kFrames) {
     const std::uint32_t id = can_id(f.function, node);
@@ -119,8 +122,8 @@ std::string dbc_text(std::uint8_t node) {
       const FieldSpec& s = f.fields[i];
       const bool is_signed = s.type == FieldType::kI16 || s.type == FieldType::kF32;
       out << " SG_ " << s.name << " : " << s.offset * 8 << "|" << bits_of(s.type) << "@1"
-          << (is_signed ? "-" : "+") << " (" << g(s.scale) << ",0) [" << g(s.min) << "|"
-          << g(s.max) << "] \"" << ascii(s.unit) << "\" " << (f.to_joint ? "JOINT" : "HOST") << "\n";
+          << (is_signed ? "-" : "+") << " (" << g(s.scale) << ",0) [" << g(s.min) << "|" << g(s.max)
+          << "] \"" << ascii(s.unit) << "\" " << (f.to_joint ? "JOINT" : "HOST") << "\n";
       if (s.type == FieldType::kF32) floats << "SIG_VALTYPE_ " << id << " " << s.name << " : 1;\n";
       const std::vector<ValueName> names = value_list(s.values);
       if (names.empty()) continue;
@@ -140,8 +143,8 @@ std::string markdown_frame_table() {
   for (const FrameSpec& f : kFrames) {
     char code[8];
     std::snprintf(code, sizeof code, "0x%02X", static_cast<unsigned>(f.function));
-    out << "| " << code << " | " << f.name << " | " << (f.to_joint ? "host -> joint" : "joint -> host")
-        << " | " << int(f.length) << " | ";
+    out << "| " << code << " | " << f.name << " | "
+        << (f.to_joint ? "host -> joint" : "joint -> host") << " | " << int(f.length) << " | ";
     for (int i = 0; i < f.field_count; ++i) {
       const FieldSpec& s = f.fields[i];
       out << (i ? "; " : "") << int(s.offset) << ": " << s.name << " " << to_string(s.type);
@@ -194,8 +197,10 @@ std::string describe_frame(const hal::CanFrame& frame) {
   for (int i = 0; i < spec->field_count; ++i) {
     const FieldSpec& s = spec->fields[i];
     out << " " << s.name << "=";
-    if (s.type == FieldType::kU32) out << raw_u32(frame.data, s.offset);
-    else out << g(decode_field(s, frame.data));
+    if (s.type == FieldType::kU32)
+      out << raw_u32(frame.data, s.offset);
+    else
+      out << g(decode_field(s, frame.data));
     if (s.unit[0] != '\0') out << " " << s.unit;
   }
   return out.str();
@@ -230,7 +235,8 @@ bool parse_candump_line(const std::string& line, hal::CanFrame& frame) {
     frame.extended = id_text.size() > 3;
     frame.dlc = static_cast<std::uint8_t>(data_text.size() / 2);
     for (std::size_t i = 0; i < frame.dlc; ++i)
-      frame.data[i] = static_cast<std::uint8_t>(std::stoul(data_text.substr(2 * i, 2), nullptr, 16));
+      frame.data[i] =
+          static_cast<std::uint8_t>(std::stoul(data_text.substr(2 * i, 2), nullptr, 16));
   } catch (const std::exception&) {
     return false;
   }

@@ -47,8 +47,8 @@ QDesign design_q(const DesignSpec& spec, const HinfOptions& options) {
     if (w >= nyquist_rad_s / 10.0) continue;
     const std::complex<double> continuous = evaluate(d.q, {0.0, w});
     const std::complex<double> discrete = biquad_cascade_response(d.sos, w, spec.rate_Hz);
-    d.sos_max_error = std::max(d.sos_max_error, std::abs(discrete - continuous) /
-                                                    std::abs(continuous));
+    d.sos_max_error =
+        std::max(d.sos_max_error, std::abs(discrete - continuous) / std::abs(continuous));
   }
   return d;
 }

@@ -21,16 +21,16 @@ struct ChiRow {
 };
 
 struct QDesign {
-  HinfResult hinf;                  // gamma, the backed-off gamma, the removed pole(s)
-  TransferFunction q;               // the Q actually used (after residualisation)
+  HinfResult hinf;     // gamma, the backed-off gamma, the removed pole(s)
+  TransferFunction q;  // the Q actually used (after residualisation)
   std::vector<std::complex<double>> poles, zeros;
   double dc_gain = 0.0;
   double weighted_norm_grid = 0.0;  // eq. 28's norm of q on frequency_grid()
   double weighted_norm_q0 = 0.0;    // ... of Q = 0
   double weighted_norm_q1 = 0.0;    // ... of Q = 1
   std::vector<ChiRow> chi;
-  BiquadCascade sos;                // Tustin at spec.rate_Hz, no pre-warp
-  double sos_max_error = 0.0;       // max |Qd - Q| / |Q| over the table's w < Nyquist / 10
+  BiquadCascade sos;           // Tustin at spec.rate_Hz, no pre-warp
+  double sos_max_error = 0.0;  // max |Qd - Q| / |Q| over the table's w < Nyquist / 10
 };
 
 // Throws InputError if Q's order exceeds the firmware's kMaxFilterOrder or the Tustin design

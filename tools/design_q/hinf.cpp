@@ -24,16 +24,15 @@ StateSpace generalized_plant(const TransferFunction& h, const TransferFunction& 
   p.a.block(nh, 0, n1, nh) = -s1.b * sh.c;
   p.a.block(nh, nh, n1, n1) = s1.a;
   p.a.block(nh + n1, nh + n1, n2, n2) = s2.a;
-  p.b.block(nh, 0, n1, 1) = s1.b;                          // B1
-  p.b.block(0, 1, nh, 1) = sh.b;                           // B2
+  p.b.block(nh, 0, n1, 1) = s1.b;  // B1
+  p.b.block(0, 1, nh, 1) = sh.b;   // B2
   p.b.block(nh, 1, n1, 1) = -s1.b * dh;
   p.b.block(nh + n1, 1, n2, 1) = s2.b;
-  p.c.block(0, 0, 1, nh) = -d1 * sh.c;                     // C1, z1 = W1 (w - H u)
+  p.c.block(0, 0, 1, nh) = -d1 * sh.c;  // C1, z1 = W1 (w - H u)
   p.c.block(0, nh, 1, n1) = s1.c;
-  p.c.block(1, nh + n1, 1, n2) = s2.c;                     // z2 = W2 u; C2 = 0 (y = w)
-  p.d << d1, -d1 * dh,                                     // D11 D12
-         0.0, d2,
-         1.0, 0.0;                                         // D21 D22
+  p.c.block(1, nh + n1, 1, n2) = s2.c;  // z2 = W2 u; C2 = 0 (y = w)
+  p.d << d1, -d1 * dh,                  // D11 D12
+      0.0, d2, 1.0, 0.0;                // D21 D22
   return p;
 }
 
@@ -50,9 +49,9 @@ double largest_corner(const TransferFunction& tf) {
 bool admissible(const slicot::Plant& plant, double gamma, slicot::Controller& k) {
   const int info = slicot::sb10fd(plant, gamma, k);
   if (info >= 1 && info <= 5)
-    throw std::runtime_error("SB10FD rejects the generalized plant (INFO = " +
-                             std::to_string(info) +
-                             "): a rank or imaginary-axis zero assumption fails");
+    throw std::runtime_error(
+        "SB10FD rejects the generalized plant (INFO = " + std::to_string(info) +
+        "): a rank or imaginary-axis zero assumption fails");
   if (info != 0) return false;  // 6, 7, 8, 9: gamma too small (or numerically at the edge)
   if (k.a.rows() == 0) return true;
   const Eigen::VectorXcd poles = k.a.eigenvalues();
@@ -92,8 +91,8 @@ HinfResult synthesise_q(const TransferFunction& h, const TransferFunction& w1,
   result.fast_pole_bound_rad_s =
       options.fast_pole_factor *
       std::max({largest_corner(h), largest_corner(w1), largest_corner(w2), 1.0});
-  result.q = residualise_fast_poles(result.central, result.fast_pole_bound_rad_s,
-                                    result.removed_poles);
+  result.q =
+      residualise_fast_poles(result.central, result.fast_pole_bound_rad_s, result.removed_poles);
   return result;
 }
 

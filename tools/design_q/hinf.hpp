@@ -49,8 +49,8 @@ struct HinfResult {
   double gamma = 0.0;       // smallest gamma SB10FD admits (upper end of the bisection bracket)
   double gamma_used = 0.0;  // gamma (1 + backoff): where the central controller is taken
   int bisection_steps = 0;
-  ModalForm central;        // SB10FD's central controller at gamma_used (full order)
-  ModalForm q;              // after the fast poles are residualised
+  ModalForm central;  // SB10FD's central controller at gamma_used (full order)
+  ModalForm q;        // after the fast poles are residualised
   std::vector<std::complex<double>> removed_poles;
   double fast_pole_bound_rad_s = 0.0;
 };

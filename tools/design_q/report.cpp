@@ -33,9 +33,9 @@ std::string list(const Polynomial& p, int digits) {
 // valid JSON and valid YAML flow style. The sections are the firmware's delta-form fields
 // (firmware/biquad.hpp: (b0 + B1 d^-1 + B2 d^-2) / (1 + A1 d^-1 + A2 d^-2), d = z - 1).
 std::string sos_text(const BiquadCascade& sos, double rate_Hz) {
-  std::string out = "{\"rate_Hz\": " + num(rate_Hz) + ", \"gain\": " +
-                    num(static_cast<double>(sos.gain), 9) + ", \"form\": \"delta\"" +
-                    ", \"sections\": [";
+  std::string out = "{\"rate_Hz\": " + num(rate_Hz) +
+                    ", \"gain\": " + num(static_cast<double>(sos.gain), 9) +
+                    ", \"form\": \"delta\"" + ", \"sections\": [";
   for (int i = 0; i < sos.count; ++i) {
     const Biquad& b = sos.section[i];
     out += std::string(i ? ", " : "") + "{\"b0\": " + num(static_cast<double>(b.b0), 9) +

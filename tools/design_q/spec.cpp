@@ -26,7 +26,8 @@ TransferFunction read_tf(const YAML::Node& n, const std::string& key) {
   if (!n.IsMap()) throw InputError(key + ": must be {num: [...], den: [...]}");
   const yaml::Section section(n, key);
   TransferFunction tf;
-  if (!section.has("num") || !section.has("den")) throw InputError(key + ": needs both num and den");
+  if (!section.has("num") || !section.has("den"))
+    throw InputError(key + ": needs both num and den");
   section.read("num", tf.num);
   section.read("den", tf.den);
   section.finish();
@@ -40,8 +41,9 @@ TransferFunction read_tf(const YAML::Node& n, const std::string& key) {
 // is to roll off where W2 is large: W2 bi-proper, with no zero on the imaginary axis.
 void require_biproper(const TransferFunction& w2, const std::string& key) {
   if (trim(w2.num).size() != trim(w2.den).size())
-    throw InputError(key + ": must be bi-proper (num and den of equal degree), so that "
-                           "D12 = [-W1(inf) H(inf); W2(inf)] has full column rank for SB10FD");
+    throw InputError(key +
+                     ": must be bi-proper (num and den of equal degree), so that "
+                     "D12 = [-W1(inf) H(inf); W2(inf)] has full column rank for SB10FD");
   for (const auto& z : roots(w2.num))
     if (std::abs(z.real()) <= 1e-12 * std::max(1.0, std::abs(z)))
       throw InputError(key + ".num: a zero on the imaginary axis");
@@ -101,8 +103,9 @@ DesignSpec parse_design_spec(const std::string& yaml_text) {
       if (!(w > 0.0)) throw InputError("freqs_rad_s: every frequency must be > 0");
   }
   if (trim(spec.h.den).size() + trim(spec.w1.den).size() + trim(spec.w2.den).size() == 3)
-    throw InputError("H: H, W1 and W2 all constant: the generalized plant of eq. 28 has no "
-                     "state, which SB10FD cannot solve");
+    throw InputError(
+        "H: H, W1 and W2 all constant: the generalized plant of eq. 28 has no "
+        "state, which SB10FD cannot solve");
   return spec;
 }
 

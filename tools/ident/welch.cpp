@@ -10,7 +10,6 @@
 namespace jtf::tools::ident {
 namespace {
 
-
 // Removes the mean or the least-squares line from one segment, in place.
 void detrend_segment(std::vector<double>& v, Detrend detrend) {
   if (detrend == Detrend::kNone) return;

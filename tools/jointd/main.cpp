@@ -10,12 +10,12 @@
 #include <iostream>
 #include <memory>
 
+#include "closed_loop/linux/drive.hpp"
+#include "closed_loop/rig_config.hpp"
+#include "closed_loop/sim_joint.hpp"
 #include "firmware/can/joint_node.hpp"
 #include "hal/linux/loop_runner.hpp"
 #include "hal/linux/socketcan.hpp"
-#include "closed_loop/sim_joint.hpp"
-#include "closed_loop/rig_config.hpp"
-#include "closed_loop/linux/drive.hpp"
 
 namespace {
 
@@ -38,7 +38,8 @@ bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNo
       << "  limits: {torque_limit_Nm: " << c.limits.torque_limit_Nm
       << ", slew_limit_Nm_per_s: " << c.limits.slew_limit_Nm_per_s << "}\n"
       << "  supervisor: {safe_reaction: "
-      << (c.supervisor.safe_reaction == jtf::SafeReaction::kDampedHold ? "damped_hold" : "torque_off")
+      << (c.supervisor.safe_reaction == jtf::SafeReaction::kDampedHold ? "damped_hold"
+                                                                       : "torque_off")
       << ", damped_hold_kd: " << c.supervisor.damped_hold_kd
       << ", watchdog_timeout_s: " << c.supervisor.watchdog_timeout_s << "}\n"
       << "  calibration: {sensor_gain_Nm_per_V: " << c.sensor.sensor_gain_Nm_per_V << "}\n";
@@ -91,14 +92,15 @@ int main(int argc, char** argv) {
   // Kernel filters: standard data frames for this node and for the broadcast node 0.
   const std::uint32_t mask = 0x3Fu | 0x80000000u | 0x40000000u;
   const jtf::hal::linux_can::CanFilter filters[2] = {{static_cast<std::uint32_t>(node_id), mask},
-                                                      {0u, mask}};
+                                                     {0u, mask}};
   if (!bus.open(interface, filters, 2, error)) {
     std::cerr << "error: " << error << "\n";
     return 2;
   }
   jtf::can::JointNode node;
   jtf::can::joint_node_init(node, static_cast<std::uint8_t>(node_id), joint->servo);
-  SaveTarget save_target{save_path.empty() ? "jointd-" + std::to_string(node_id) + ".yaml" : save_path};
+  SaveTarget save_target{save_path.empty() ? "jointd-" + std::to_string(node_id) + ".yaml"
+                                           : save_path};
   node.save_config = save_config;
   node.save_context = &save_target;
 

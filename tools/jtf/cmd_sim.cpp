@@ -10,9 +10,9 @@
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
 #include "sim/sensor_rigs.hpp"
-#include "tools/lib/csv.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
+#include "tools/lib/csv.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -80,8 +80,8 @@ int run_demo(const RigConfig& rig, const std::string& out_dir) {
   }
   const ExperimentResult s0 = run_experiment("sensitivity", rig_with_q(rig, "off"), {});
   const ExperimentResult s1 = run_experiment("sensitivity", rig_with_q(rig, "one"), {});
-  std::printf("\nsensitivity |theta/tau_J| [rad/N·m]\n%10s %14s %14s %12s\n", "w [rad/s]",
-              "Q = 0", "Q = 1", "ratio [dB]");
+  std::printf("\nsensitivity |theta/tau_J| [rad/N·m]\n%10s %14s %14s %12s\n", "w [rad/s]", "Q = 0",
+              "Q = 1", "ratio [dB]");
   for (std::size_t i = 0; i < s0.freq_rad_s.size(); ++i)
     std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
                 s1.magnitude_rad_per_Nm[i],
@@ -106,7 +106,8 @@ int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
     if (o.seed >= 0) test.seed = static_cast<std::uint64_t>(o.seed);
     const StaticTestData d = run_static_test(sensor, test);
     if (!o.csv_path.empty())
-      jtf::tools::write_csv(o.csv_path, {"t", "applied_torque_Nm", "applied_bending_Nm", "output_V"},
+      jtf::tools::write_csv(o.csv_path,
+                            {"t", "applied_torque_Nm", "applied_bending_Nm", "output_V"},
                             {d.t, d.applied_torque_Nm, d.applied_bending_Nm, d.output_V});
     std::cout << "{\"experiment\": \"static\", \"points\": " << d.t.size()
               << ", \"full_scale_Nm\": " << test.full_scale_Nm
@@ -156,7 +157,8 @@ void add_sim_commands(CLI::App& app, Action& action) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sim = app.add_subcommand("sim", "run one experiment of the chapter's section 7");
   sim->add_option("experiment", o->experiment,
-                  "disturbance | payload | sensitivity | static | hammer")->required();
+                  "disturbance | payload | sensitivity | static | hammer")
+      ->required();
   sim->add_option("--inertia", o->inertia_kgm2, "hammer: I_zz of the disk on the sensor, kg·m²");
   sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
   sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
@@ -170,9 +172,8 @@ void add_sim_commands(CLI::App& app, Action& action) {
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
   demo->add_option("--config", o->config_path, "YAML rig configuration");
   demo->add_option("--out", o->out_dir, "folder for the CSV and SVG files");
-  demo->callback([o, &action] {
-    action = [o] { return run_demo(load_rig(o->config_path), o->out_dir); };
-  });
+  demo->callback(
+      [o, &action] { action = [o] { return run_demo(load_rig(o->config_path), o->out_dir); }; });
 }
 
 }  // namespace jtf::tools

@@ -5,7 +5,8 @@
 #include "tools/jtf/commands.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"jtf: joint torque feedback tools (simulated joint, sensor, identification, Q design)"};
+  CLI::App app{
+      "jtf: joint torque feedback tools (simulated joint, sensor, identification, Q design)"};
   app.require_subcommand(1);
   jtf::tools::Action action;
   jtf::tools::add_sim_commands(app, action);

@@ -8,8 +8,7 @@
 namespace jtf::tools {
 namespace {
 
-constexpr double kWidth = 900, kPanelHeight = 220, kLeft = 80, kRight = 20, kTop = 40,
-                 kGap = 40;
+constexpr double kWidth = 900, kPanelHeight = 220, kLeft = 80, kRight = 20, kTop = 40, kGap = 40;
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
 
 std::string fmt(double v) {
@@ -20,8 +19,8 @@ std::string fmt(double v) {
 
 }  // namespace
 
-void write_svg_plot(const std::string& path, const std::string& title,
-                    const std::vector<double>& t, const std::vector<Panel>& panels) {
+void write_svg_plot(const std::string& path, const std::string& title, const std::vector<double>& t,
+                    const std::vector<Panel>& panels) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
   const double height = kTop + static_cast<double>(panels.size()) * (kPanelHeight + kGap);
@@ -45,8 +44,7 @@ void write_svg_plot(const std::string& path, const std::string& title,
         << "</text><text x='" << kLeft - 6 << "' y='" << top + kPanelHeight
         << "' text-anchor='end'>" << fmt(lo) << "</text>\n";
     out << "<text x='14' y='" << top + kPanelHeight / 2 << "' transform='rotate(-90 14 "
-        << top + kPanelHeight / 2 << ")' text-anchor='middle'>" << panels[p].y_label
-        << "</text>\n";
+        << top + kPanelHeight / 2 << ")' text-anchor='middle'>" << panels[p].y_label << "</text>\n";
     for (std::size_t k = 0; k < panels[p].series.size(); ++k) {
       const Series& s = panels[p].series[k];
       const char* colour = kColours[k % 4];
@@ -55,8 +53,8 @@ void write_svg_plot(const std::string& path, const std::string& title,
       const std::size_t stride = std::max<std::size_t>(1, n / 3000);  // keep files small
       for (std::size_t i = 0; i < n; i += stride)
         out << fmt(x_of(t[i])) << ',' << fmt(y_of(s.y[i])) << ' ';
-      out << "'/>\n<text x='" << kLeft + 10 + 160 * static_cast<double>(k) << "' y='"
-          << top + 16 << "' fill='" << colour << "'>" << s.label << "</text>\n";
+      out << "'/>\n<text x='" << kLeft + 10 + 160 * static_cast<double>(k) << "' y='" << top + 16
+          << "' fill='" << colour << "'>" << s.label << "</text>\n";
     }
     out << "<text x='" << kLeft + plot_w << "' y='" << top + kPanelHeight + 16
         << "' text-anchor='end'>t [s] " << fmt(t0) << " .. " << fmt(t1) << "</text>\n";

@@ -16,7 +16,7 @@ struct Panel {
 };
 
 // Writes an SVG with one panel per entry, x = t. Throws std::runtime_error if it cannot write.
-void write_svg_plot(const std::string& path, const std::string& title,
-                    const std::vector<double>& t, const std::vector<Panel>& panels);
+void write_svg_plot(const std::string& path, const std::string& title, const std::vector<double>& t,
+                    const std::vector<Panel>& panels);
 
 }  // namespace jtf::tools

@@ -20,7 +20,7 @@ Polynomial multiply(const Polynomial& a, const Polynomial& b);
 Polynomial add(const Polynomial& a, const Polynomial& b);
 Polynomial scale(const Polynomial& p, double k);
 std::vector<std::complex<double>> roots(const Polynomial& p);  // Eigen's PolynomialSolver
-Polynomial trim(const Polynomial& p);  // leading zeros removed (at least one coefficient kept)
+Polynomial trim(const Polynomial& p);   // leading zeros removed (at least one coefficient kept)
 bool is_stable(const Polynomial& den);  // all roots Re < 0
 bool is_proper(const TransferFunction& tf);
 

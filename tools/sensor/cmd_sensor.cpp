@@ -63,7 +63,8 @@ int run_decouple(const SensorOptions& o) {
       monte_carlo_cross_sensitivity(layout, o.spread, o.trials, static_cast<std::uint64_t>(o.seed));
   const std::array<double, 6> w = bridge_weights(layout);
   bool decoupled = std::fabs(w[5]) > 0.0;
-  for (std::size_t j = 0; j < 5; ++j) decoupled = decoupled && std::fabs(w[j]) <= 1e-12 * std::fabs(w[5]);
+  for (std::size_t j = 0; j < 5; ++j)
+    decoupled = decoupled && std::fabs(w[j]) <= 1e-12 * std::fabs(w[5]);
   static const char* const kNames[5] = {"fx", "fy", "fz", "mx", "my"};
   std::cout << "{\"layout\": \"" << layout.name << "\", \"gauges\": " << layout.sign_vector.size()
             << ", \"w\": [";
@@ -74,8 +75,9 @@ int run_decouple(const SensorOptions& o) {
   std::cout << ", \"spread\": " << num(o.spread) << ", \"trials\": " << o.trials
             << ", \"cross_sensitivity_pct\": {";
   for (std::size_t j = 0; j < 5; ++j)
-    std::cout << (j ? ", " : "") << "\"" << kNames[j] << "\": {\"median\": "
-              << num(stats.median_pct[j]) << ", \"p95\": " << num(stats.p95_pct[j]) << "}";
+    std::cout << (j ? ", " : "") << "\"" << kNames[j]
+              << "\": {\"median\": " << num(stats.median_pct[j])
+              << ", \"p95\": " << num(stats.p95_pct[j]) << "}";
   std::cout << "}}" << std::endl;
   return 0;
 }
@@ -101,7 +103,8 @@ int run_modal(const SensorOptions& o) {
   const std::vector<double>& t = table.column("t");
   const std::vector<double>& v = table.column("output_V");
   if (t.size() >= 2 && std::fabs((t[1] - t[0]) * o.fs_Hz - 1.0) > 1e-3)
-    throw InputError(o.csv_path + ": sample spacing " + num(t[1] - t[0]) + " s does not match --fs");
+    throw InputError(o.csv_path + ": sample spacing " + num(t[1] - t[0]) +
+                     " s does not match --fs");
   const std::vector<Mode> modes = modal_analysis(v, o.fs_Hz, o.inertia_kgm2);
   std::cout << "{\"modes\": [";
   for (std::size_t i = 0; i < modes.size(); ++i)
@@ -130,7 +133,8 @@ int run_efficiency(const SensorOptions& o) {
     std::cout << ", \"given\": {\"sensitivity_mV_per_Nm\": " << num(o.sensitivity_mV_per_Nm)
               << ", \"torsional_stiffness_Nm_per_rad\": " << num(o.stiffness_Nm_per_rad)
               << ", \"efficiency_V_per_rad\": "
-              << num(structure_efficiency_V_per_rad(o.sensitivity_mV_per_Nm, o.stiffness_Nm_per_rad))
+              << num(structure_efficiency_V_per_rad(o.sensitivity_mV_per_Nm,
+                                                    o.stiffness_Nm_per_rad))
               << "}";
   }
   std::cout << "}" << std::endl;
@@ -144,7 +148,8 @@ void add_sensor_command(CLI::App& app, Action& action) {
   CLI::App* sensor = app.add_subcommand("sensor", "torque sensor characterisation");
   sensor->require_subcommand(1);
 
-  CLI::App* decouple = sensor->add_subcommand("decouple", "w = t^T C and Monte Carlo cross-sensitivity");
+  CLI::App* decouple =
+      sensor->add_subcommand("decouple", "w = t^T C and Monte Carlo cross-sensitivity");
   decouple->add_option("--geometry", o->geometry, "four (section 3.1) or six (six-wing)");
   decouple->add_option("--config", o->config_path, "YAML: sensitivity_matrix, sign_vector");
   decouple->add_option("--spread", o->spread, "gauge gain error, relative standard deviation");
@@ -152,8 +157,10 @@ void add_sensor_command(CLI::App& app, Action& action) {
   decouple->add_option("--seed", o->seed, "Monte Carlo seed");
   decouple->callback([o, &action] { action = [o] { return run_decouple(*o); }; });
 
-  CLI::App* calibrate_cmd = sensor->add_subcommand("calibrate", "static test: alpha, linearity, hysteresis");
-  calibrate_cmd->add_option("--csv", o->csv_path, "t, applied_torque_Nm, applied_bending_Nm, output_V")
+  CLI::App* calibrate_cmd =
+      sensor->add_subcommand("calibrate", "static test: alpha, linearity, hysteresis");
+  calibrate_cmd
+      ->add_option("--csv", o->csv_path, "t, applied_torque_Nm, applied_bending_Nm, output_V")
       ->required();
   calibrate_cmd->callback([o, &action] { action = [o] { return run_calibrate(*o); }; });
 
@@ -164,8 +171,10 @@ void add_sensor_command(CLI::App& app, Action& action) {
   modal->callback([o, &action] { action = [o] { return run_modal(*o); }; });
 
   CLI::App* efficiency = sensor->add_subcommand("efficiency", "eq. 4 and Table 1");
-  efficiency->add_option("--sensitivity-mV-per-Nm", o->sensitivity_mV_per_Nm, "a sensor's sensitivity");
-  efficiency->add_option("--stiffness-Nm-per-rad", o->stiffness_Nm_per_rad, "its torsional stiffness");
+  efficiency->add_option("--sensitivity-mV-per-Nm", o->sensitivity_mV_per_Nm,
+                         "a sensor's sensitivity");
+  efficiency->add_option("--stiffness-Nm-per-rad", o->stiffness_Nm_per_rad,
+                         "its torsional stiffness");
   efficiency->callback([o, &action] { action = [o] { return run_efficiency(*o); }; });
 }
 

@@ -13,7 +13,6 @@
 namespace jtf::tools {
 namespace {
 
-
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
@@ -99,8 +98,10 @@ Calibration calibrate(const std::vector<double>& torque, const std::vector<doubl
   for (double b : bending) max_bending = std::max(max_bending, std::fabs(b));
   std::vector<double> tq, tv, bb, bv;  // torsion part, bending part
   for (std::size_t i = 0; i < output.size(); ++i) {
-    if (std::fabs(bending[i]) <= 0.01 * max_bending) tq.push_back(torque[i]), tv.push_back(output[i]);
-    else bb.push_back(bending[i]), bv.push_back(output[i]);
+    if (std::fabs(bending[i]) <= 0.01 * max_bending)
+      tq.push_back(torque[i]), tv.push_back(output[i]);
+    else
+      bb.push_back(bending[i]), bv.push_back(output[i]);
   }
   if (tq.size() < 20) throw InputError("static test: fewer than 20 torsion points");
   if (bb.size() < 5) throw InputError("static test: no bending part (applied_bending_Nm all 0)");
@@ -128,15 +129,18 @@ Calibration calibrate(const std::vector<double>& torque, const std::vector<doubl
   std::array<double, kBins> sum_up{}, sum_down{};
   std::array<int, kBins> n_up{}, n_down{};
   for (std::size_t i = 0; i < tq.size(); ++i) {
-    const int bin = std::clamp(static_cast<int>((tq[i] - *lo) / c.full_scale_Nm * kBins), 0,
-                               kBins - 1);
-    if (i <= peak) sum_up[bin] += residual[i], ++n_up[bin];
-    else sum_down[bin] += residual[i], ++n_down[bin];
+    const int bin =
+        std::clamp(static_cast<int>((tq[i] - *lo) / c.full_scale_Nm * kBins), 0, kBins - 1);
+    if (i <= peak)
+      sum_up[bin] += residual[i], ++n_up[bin];
+    else
+      sum_down[bin] += residual[i], ++n_down[bin];
   }
   for (int b = 0; b < kBins; ++b)
     if (n_up[b] > 0 && n_down[b] > 0)
-      c.hysteresis_pct_fs = std::max(
-          c.hysteresis_pct_fs, 100.0 * std::fabs(sum_down[b] / n_down[b] - sum_up[b] / n_up[b]) / fs_V);
+      c.hysteresis_pct_fs =
+          std::max(c.hysteresis_pct_fs,
+                   100.0 * std::fabs(sum_down[b] / n_down[b] - sum_up[b] / n_up[b]) / fs_V);
   // Cross-sensitivity: output per N·m of bending over output per N·m of torsion.
   double bending_slope = 0, bending_intercept = 0;
   fit_line(bb, bv, bending_slope, bending_intercept);
@@ -158,8 +162,9 @@ std::vector<Mode> modal_analysis(const std::vector<double>& output, double fs, d
   const std::size_t padded = 8 * n;
   std::vector<double> x(padded, 0.0);
   for (std::size_t i = 0; i < n; ++i)
-    x[i] = (output[i] - mean) *
-           (0.54 - 0.46 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n - 1)));
+    x[i] =
+        (output[i] - mean) *
+        (0.54 - 0.46 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n - 1)));
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spectrum;
   fft.fwd(spectrum, x);
@@ -202,7 +207,8 @@ double structure_efficiency_V_per_rad(double sensitivity_mV_per_Nm, double stiff
 }
 
 std::vector<EfficiencyRow> table1() {
-  std::vector<EfficiencyRow> rows{{"B", 45.7, 3.4e4, 0}, {"C", 96.5, 1.5e4, 0}, {"E", 30.0, 2.4e5, 0}};
+  std::vector<EfficiencyRow> rows{
+      {"B", 45.7, 3.4e4, 0}, {"C", 96.5, 1.5e4, 0}, {"E", 30.0, 2.4e5, 0}};
   for (auto& r : rows)
     r.efficiency_V_per_rad =
         structure_efficiency_V_per_rad(r.sensitivity_mV_per_Nm, r.torsional_stiffness_Nm_per_rad);

@@ -36,9 +36,9 @@ CrossSensitivityStats monte_carlo_cross_sensitivity(const GaugeLayout& layout, d
 // ---- Static calibration (section 4.2.1) ----
 struct Calibration {
   double sensitivity_mV_per_Nm = 0, offset_V = 0;
-  double nonlinearity_pct_fs = 0;     // largest deviation from the least-squares line
-  double hysteresis_pct_fs = 0;       // largest loading/unloading difference at equal torque
-  double cross_sensitivity_pct = 0;   // bending slope over torsion slope
+  double nonlinearity_pct_fs = 0;    // largest deviation from the least-squares line
+  double hysteresis_pct_fs = 0;      // largest loading/unloading difference at equal torque
+  double cross_sensitivity_pct = 0;  // bending slope over torsion slope
   double full_scale_Nm = 0;
   int torsion_points = 0, bending_points = 0;
 };

@@ -8,11 +8,11 @@
 
 extern "C" {
 void sb10fd_(const int* n, const int* m, const int* np, const int* ncon, const int* nmeas,
-             const double* gamma, const double* a, const int* lda, const double* b,
-             const int* ldb, const double* c, const int* ldc, const double* d, const int* ldd,
-             double* ak, const int* ldak, double* bk, const int* ldbk, double* ck,
-             const int* ldck, double* dk, const int* lddk, double* rcond, const double* tol,
-             int* iwork, double* dwork, const int* ldwork, int* bwork, int* info);
+             const double* gamma, const double* a, const int* lda, const double* b, const int* ldb,
+             const double* c, const int* ldc, const double* d, const int* ldd, double* ak,
+             const int* ldak, double* bk, const int* ldbk, double* ck, const int* ldck, double* dk,
+             const int* lddk, double* rcond, const double* tol, int* iwork, double* dwork,
+             const int* ldwork, int* bwork, int* info);
 }
 
 namespace jtf::tools::slicot {
@@ -38,14 +38,16 @@ int sb10fd(const Plant& plant, double gamma, Controller& controller, double tole
   // Workspace: the upper bound of SB10FD.html with q = max(M1, M2, NP1, NP2), doubled.
   const int q = std::max({m - ncon, ncon, np - nmeas, nmeas});
   const int ldwork =
-      2 * (2 * q * (3 * q + 2 * n) +
-           std::max({1, (n + q) * (n + q + 6), q * (q + std::max({n, q, 5}) + 1),
-                     2 * n * (n + 2 * q) +
-                         std::max(1, std::max(4 * q * q + std::max(2 * q, 3 * n * n +
-                                                      std::max(2 * n * q,
-                                                               10 * n * n + 12 * n + 5)),
-                                              q * (3 * n + 3 * q +
-                                                   std::max(2 * n, 4 * q + std::max(n, q)))))}));
+      2 *
+      (2 * q * (3 * q + 2 * n) +
+       std::max(
+           {1, (n + q) * (n + q + 6), q * (q + std::max({n, q, 5}) + 1),
+            2 * n * (n + 2 * q) +
+                std::max(
+                    1, std::max(4 * q * q +
+                                    std::max(2 * q, 3 * n * n + std::max(2 * n * q,
+                                                                         10 * n * n + 12 * n + 5)),
+                                q * (3 * n + 3 * q + std::max(2 * n, 4 * q + std::max(n, q)))))}));
   const int liwork = std::max(2 * std::max({n, m - ncon, np - nmeas, ncon}), n * n);
   std::vector<int> iwork(static_cast<std::size_t>(std::max(1, liwork)));
   std::vector<double> dwork(static_cast<std::size_t>(ldwork));
@@ -53,8 +55,8 @@ int sb10fd(const Plant& plant, double gamma, Controller& controller, double tole
   double rcond[4] = {0.0, 0.0, 0.0, 0.0};
   int info = 0;
   sb10fd_(&n, &m, &np, &ncon, &nmeas, &gamma, a.data(), &lda, b.data(), &ldb, c.data(), &ldc,
-          d.data(), &ldd, ak.data(), &ldak, bk.data(), &ldbk, ck.data(), &ldck, dk.data(),
-          &lddk, rcond, &tolerance, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info);
+          d.data(), &ldd, ak.data(), &ldak, bk.data(), &ldbk, ck.data(), &ldck, dk.data(), &lddk,
+          rcond, &tolerance, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info);
   if (info == 0) {
     controller.a = ak.topLeftCorner(n, n);
     controller.b = bk.topLeftCorner(n, nmeas);
