@@ -19,8 +19,8 @@ void update_encoder(Servo& s, std::int64_t counts) {
   const std::int64_t cpr = s.config.encoder.counts_per_rev;
   const float rad_per_count = kTwoPi / static_cast<float>(cpr);
   const std::int64_t turns = counts / cpr;
-  s.theta_rad = static_cast<float>(turns) * kTwoPi +
-                static_cast<float>(counts - turns * cpr) * rad_per_count;
+  s.theta_rad =
+      static_cast<float>(turns) * kTwoPi + static_cast<float>(counts - turns * cpr) * rad_per_count;
   if (s.have_encoder) {
     const float raw_rad_s =
         static_cast<float>(counts - s.encoder_counts) * rad_per_count * s.config.rate_Hz;
@@ -67,12 +67,8 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
 
   // 5. u: the PID position loop, or the torque setpoint.
   switch (s.mode) {
-    case Mode::kDisabled:
-      s.u_Nm = 0.0f;
-      break;
-    case Mode::kTorque:
-      s.u_Nm = s.torque_setpoint_Nm;
-      break;
+    case Mode::kDisabled: s.u_Nm = 0.0f; break;
+    case Mode::kTorque: s.u_Nm = s.torque_setpoint_Nm; break;
     case Mode::kPosition: {
       const PidInput in{s.position_setpoint.theta_rad, s.position_setpoint.omega_rad_s,
                         s.position_setpoint.tau_ff_Nm, s.theta_rad, s.omega_rad_s};

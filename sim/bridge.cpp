@@ -22,10 +22,10 @@ Bridge::Bridge(const SensorConfig& config) : config_(config) {
   weights_.setZero();
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 6; ++j)
-      weights_(j) += kappa * config.sign_vector[static_cast<std::size_t>(i)] *
-                     (1.0 + config.gauge_gain_error[static_cast<std::size_t>(i)]) *
-                     config.sensitivity_matrix[static_cast<std::size_t>(i)]
-                                              [static_cast<std::size_t>(j)];
+      weights_(j) +=
+          kappa * config.sign_vector[static_cast<std::size_t>(i)] *
+          (1.0 + config.gauge_gain_error[static_cast<std::size_t>(i)]) *
+          config.sensitivity_matrix[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
 }
 
 double Bridge::output_V(const Wrench& f) const {

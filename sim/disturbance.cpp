@@ -1,8 +1,8 @@
 #include "sim/disturbance.hpp"
 
 #include <Eigen/Dense>
-#include <unsupported/Eigen/KroneckerProduct>
 #include <cmath>
+#include <unsupported/Eigen/KroneckerProduct>
 
 #include "common/constants.hpp"
 
@@ -35,8 +35,7 @@ Disturbance::Disturbance(const DisturbanceConfig& config, double step_s)
 double Disturbance::next(double t_s) {
   if (t_s < config_.start_s) return 0.0;
   switch (config_.kind) {
-    case DisturbanceKind::kNone:
-      return 0.0;
+    case DisturbanceKind::kNone: return 0.0;
     case DisturbanceKind::kSine:
       return config_.amplitude_Nm * std::sin(config_.frequency_rad_s * (t_s - config_.start_s));
     case DisturbanceKind::kRandom: {

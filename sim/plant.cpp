@@ -81,7 +81,8 @@ void Plant::step(double h_s) {
   const double* ad = discrete_.Ad.data();  // column-major
   const double* bd = discrete_.Bd.data();
   double* next = x_next_.data();
-  for (Eigen::Index i = 0; i < n; ++i) next[i] = bd[i] * u[0] + bd[n + i] * u[1] + bd[2 * n + i] * u[2];
+  for (Eigen::Index i = 0; i < n; ++i)
+    next[i] = bd[i] * u[0] + bd[n + i] * u[1] + bd[2 * n + i] * u[2];
   for (Eigen::Index j = 0; j < n; ++j) {
     const double xj = x_(j);
     const double* column = ad + j * n;

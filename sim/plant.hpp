@@ -26,21 +26,21 @@ class Plant {
   explicit Plant(const PlantConfig& config);  // validates; throws std::invalid_argument
 
   void set_motor_command(double tau_Md_Nm) { tau_Md_ = tau_Md_Nm; }
-  void advance(double dt_s);                  // whole sub-steps of at most max_step_s
+  void advance(double dt_s);  // whole sub-steps of at most max_step_s
 
   double time_s() const { return time_s_; }
   double theta_rotor_rad() const { return x_(n_act_); }
   double omega_rotor_rad_s() const { return x_(n_act_ + 1); }
   double theta_load_rad() const { return x_(n_act_ + 2); }
   double omega_load_rad_s() const { return x_(n_act_ + 3); }
-  double tau_motor_Nm() const;                // actuator output tau_M
-  double tau_sensor_Nm() const;               // elastic torque k_z (th_r - th_L): what the gauges see
+  double tau_motor_Nm() const;   // actuator output tau_M
+  double tau_sensor_Nm() const;  // elastic torque k_z (th_r - th_L): what the gauges see
   double tau_disturbance_Nm() const { return tau_d_; }
 
-  Wrench sensor_wrench() const;               // f on the sensor: torsion and the link's bending
+  Wrench sensor_wrench() const;  // f on the sensor: torsion and the link's bending
   const Bridge& bridge() const { return bridge_; }
-  std::int32_t sample_adc();                  // one bridge conversion (with noise)
-  std::int64_t encoder_counts() const;        // rotor encoder, floor-quantised
+  std::int32_t sample_adc();            // one bridge conversion (with noise)
+  std::int64_t encoder_counts() const;  // rotor encoder, floor-quantised
 
   // Sets the twist/velocity of the state directly (test rigs: an initial twist, a hammer).
   void set_load_state(double theta_rad, double omega_rad_s);

@@ -12,9 +12,7 @@ class Rng {
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
 
   // Uniform on (0, 1).
-  double uniform() {
-    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-  }
+  double uniform() { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
 
   // Standard normal.
   double gaussian() {

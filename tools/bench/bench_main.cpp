@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include "closed_loop/sim_joint.hpp"
 #include "closed_loop/rig_config.hpp"
+#include "closed_loop/sim_joint.hpp"
 
 namespace {
 
@@ -57,9 +57,8 @@ void BM_SimStep(benchmark::State& state) {
     joint->plant.advance(1.0e-4);
     benchmark::DoNotOptimize(joint->plant.theta_rotor_rad());
   }
-  state.counters["x_realtime"] =
-      benchmark::Counter(1.0e-4 * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] = benchmark::Counter(
+      1.0e-4 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimStep);
 
