@@ -4,6 +4,7 @@
 // The supervisor's latch sits between the measurements and the command, so a fault detected
 // in this tick already commands the safe reaction in this tick.
 #include <algorithm>
+#include <bit>
 
 #include "firmware/faults.hpp"
 #include "firmware/servo.hpp"
@@ -13,12 +14,23 @@ namespace {
 
 constexpr float kTwoPi = 6.283185307f;
 
+// counts / cpr (truncated toward zero, as the / operator). A power-of-two cpr (the usual
+// encoder) takes the shift a compiler emits for a constant power-of-two divisor: the same
+// quotient without a 64-bit division in the tick (tens of cycles on the host, a library call
+// on the Cortex-M4).
+std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr) {
+  if ((cpr & (cpr - 1)) != 0) return counts / cpr;
+  const int shift = std::countr_zero(static_cast<std::uint64_t>(cpr));
+  const std::int64_t round_up = (counts >> 63) & (cpr - 1);  // cpr - 1 when counts < 0
+  return (counts + round_up) >> shift;
+}
+
 // Position from the encoder, velocity by differencing the integer counts and a first-order
 // low-pass (the derivative-on-measurement filter of the PID).
 void update_encoder(Servo& s, std::int64_t counts) {
   const std::int64_t cpr = s.config.encoder.counts_per_rev;
   const float rad_per_count = kTwoPi / static_cast<float>(cpr);
-  const std::int64_t turns = counts / cpr;
+  const std::int64_t turns = whole_turns(counts, cpr);
   s.theta_rad =
       static_cast<float>(turns) * kTwoPi + static_cast<float>(counts - turns * cpr) * rad_per_count;
   if (s.have_encoder) {

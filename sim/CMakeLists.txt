@@ -9,3 +9,7 @@ add_library(jtf_sim STATIC
   state_space.cpp)
 target_include_directories(jtf_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_sim PUBLIC Eigen3::Eigen PRIVATE jtf_host_flags)
+# The plant step and the ADC's noise batch are the closed-loop simulation's hot loops: -O3
+# vectorises the batch (element-wise, so the same bits), and -fno-math-errno lets sqrt be the
+# instruction (no errno to set; the same value).
+target_compile_options(jtf_sim PRIVATE -O3 -fno-math-errno)

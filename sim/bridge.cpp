@@ -17,7 +17,8 @@ std::array<std::array<double, 6>, 4> SensorConfig::default_sensitivity_matrix() 
            {c11, c32, c13, -c14, c15, c16}}};
 }
 
-Bridge::Bridge(const SensorConfig& config) : config_(config) {
+Bridge::Bridge(const SensorConfig& config)
+    : config_(config), half_scale_(std::ldexp(1.0, config.adc_bits - 1)) {
   const double kappa = 0.5 * config.gauge_factor * config.excitation_V;  // eq. 2
   weights_.setZero();
   for (int i = 0; i < 4; ++i)
@@ -35,10 +36,13 @@ double Bridge::output_V(const Wrench& f) const {
 double Bridge::torsion_sensitivity_V_per_Nm() const { return config_.inamp_gain * weights_(5); }
 
 std::int32_t Bridge::sample_counts(const Wrench& f, Rng& rng) const {
-  const double v = output_V(f) + config_.noise_rms_V * rng.gaussian();
-  const double half_scale = std::ldexp(1.0, config_.adc_bits - 1);
-  const double counts = std::nearbyint(v / config_.adc_full_scale_V * half_scale);
-  return static_cast<std::int32_t>(std::clamp(counts, -half_scale, half_scale - 1.0));
+  return sample_counts(f, rng.gaussian());
+}
+
+std::int32_t Bridge::sample_counts(const Wrench& f, double standard_normal) const {
+  const double v = output_V(f) + config_.noise_rms_V * standard_normal;
+  const double counts = std::nearbyint(v / config_.adc_full_scale_V * half_scale_);
+  return static_cast<std::int32_t>(std::clamp(counts, -half_scale_, half_scale_ - 1.0));
 }
 
 }  // namespace jtf::sim

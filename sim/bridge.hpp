@@ -29,10 +29,14 @@ class Bridge {
 
   // One ADC conversion of output_V(f) + noise: rounded, clipped to the rails.
   std::int32_t sample_counts(const Wrench& f, Rng& rng) const;
+  // The same with the noise's standard normal deviate given (drawn beforehand, as
+  // rng.gaussian() would draw it).
+  std::int32_t sample_counts(const Wrench& f, double standard_normal) const;
 
  private:
   SensorConfig config_;
   Eigen::Matrix<double, 1, 6> weights_;
+  double half_scale_ = 0.0;  // 2^(adc_bits - 1)
 };
 
 }  // namespace jtf::sim

@@ -32,7 +32,7 @@ Disturbance::Disturbance(const DisturbanceConfig& config, double step_s)
   noise_scale_ = config.rms_Nm / std::sqrt(variance);
 }
 
-double Disturbance::next(double t_s) {
+double Disturbance::next_active(double t_s) {
   if (t_s < config_.start_s) return 0.0;
   switch (config_.kind) {
     case DisturbanceKind::kNone: return 0.0;

@@ -11,9 +11,13 @@ class Disturbance {
  public:
   Disturbance(const DisturbanceConfig& config, double step_s);
   // Torque over the step that starts at time t_s (call once per plant step, in order).
-  double next(double t_s);
+  double next(double t_s) {
+    return config_.kind == DisturbanceKind::kNone ? 0.0 : next_active(t_s);  // inline: no call
+  }
 
  private:
+  double next_active(double t_s);
+
   DisturbanceConfig config_;
   Rng rng_;
   // Discrete 2nd-order low-pass (Tustin at the plant step), direct form II transposed.

@@ -1,6 +1,7 @@
 #include "sim/plant.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "common/constants.hpp"
 
@@ -47,6 +48,12 @@ Plant::Plant(const PlantConfig& config)
   x_(l) = config.initial_theta_rad;
   x_next_ = x_;
   prepare(config.max_step_s);
+
+  gravity_lever_ = config.load.mass_kg * config.gravity_m_s2 * config.load.com_m;
+  coulomb_vs2_ = config.rotor.coulomb_velocity_rad_s * config.rotor.coulomb_velocity_rad_s;
+  counts_per_rev_ = static_cast<double>(config.encoder_counts_per_rev);
+  encoder_counts_per_rad_ = counts_per_rev_ / (2.0 * jtf::kPi);
+  prepare_adc();
 }
 
 void Plant::prepare(double h_s) {
@@ -65,30 +72,65 @@ void Plant::advance(double dt_s) {
   for (int i = 0; i < advance_steps_; ++i) step(prepared_h_);
 }
 
-void Plant::step(double h_s) {
-  const RotorConfig& rotor = config_.rotor;
-  const LoadConfig& load = config_.load;
-  tau_d_ = disturbance_.next(time_s_);
-  // Nonlinear torques, held over the sub-step.
-  // Coulomb friction smoothed through zero: F_c w / sqrt(w^2 + v_s^2) (slope F_c / v_s at 0).
-  const double w = omega_rotor_rad_s(), vs = rotor.coulomb_velocity_rad_s;
-  const double coulomb = rotor.coulomb_Nm * w / std::sqrt(w * w + vs * vs);
-  const double gravity_lever = load.mass_kg * config_.gravity_m_s2 * load.com_m;
-  const double gravity = gravity_lever != 0.0 ? gravity_lever * std::sin(theta_load_rad()) : 0.0;
-  const double u[3] = {tau_Md_, rotor.clamped ? 0.0 : -coulomb, -gravity + tau_d_};
-  // x <- Ad x + Bd u, written out: at n = 6 this beats a general matrix-vector product.
-  const Eigen::Index n = x_.size();
-  const double* ad = discrete_.Ad.data();  // column-major
-  const double* bd = discrete_.Bd.data();
-  double* next = x_next_.data();
+namespace {
+
+// x <- Ad x + Bd u (Ad, Bd column-major), written out: the Bd u terms first, then Ad's columns
+// added one by one, each entry through `next` so that x is read whole before it is written.
+// N > 0: the state size known at compile time, the loops unrolled into registers; N == 0: the
+// general size n, `next` in the plant's storage. Both compute the same products and add them
+// in the same order, so they give the same bits.
+template <int N>
+void zoh_update(const double* ad, const double* bd, const double (&u)[3], double* x) {
+  double next[N];
+#pragma GCC unroll 8
+  for (int i = 0; i < N; ++i) next[i] = bd[i] * u[0] + bd[N + i] * u[1] + bd[2 * N + i] * u[2];
+#pragma GCC unroll 8
+  for (int j = 0; j < N; ++j) {
+    const double xj = x[j];
+#pragma GCC unroll 8
+    for (int i = 0; i < N; ++i) next[i] += ad[j * N + i] * xj;
+  }
+#pragma GCC unroll 8
+  for (int i = 0; i < N; ++i) x[i] = next[i];
+}
+
+void zoh_update(Eigen::Index n, const double* ad, const double* bd, const double (&u)[3], double* x,
+                double* next) {
   for (Eigen::Index i = 0; i < n; ++i)
     next[i] = bd[i] * u[0] + bd[n + i] * u[1] + bd[2 * n + i] * u[2];
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double xj = x_(j);
+    const double xj = x[j];
     const double* column = ad + j * n;
     for (Eigen::Index i = 0; i < n; ++i) next[i] += column[i] * xj;
   }
-  x_.swap(x_next_);
+  for (Eigen::Index i = 0; i < n; ++i) x[i] = next[i];
+}
+
+}  // namespace
+
+void Plant::step(double h_s) {
+  tau_d_ = disturbance_.next(time_s_);
+  // Nonlinear torques, held over the sub-step.
+  // Coulomb friction smoothed through zero: F_c w / sqrt(w^2 + v_s^2) (slope F_c / v_s at 0).
+  const RotorConfig& rotor = config_.rotor;
+  double rotor_torque = 0.0;
+  if (!rotor.clamped) {
+    const double w = omega_rotor_rad_s();
+    rotor_torque = -(rotor.coulomb_Nm * w / std::sqrt(w * w + coulomb_vs2_));
+  }
+  const double gravity = gravity_lever_ != 0.0 ? gravity_lever_ * std::sin(theta_load_rad()) : 0.0;
+  const double u[3] = {tau_Md_, rotor_torque, -gravity + tau_d_};
+  const double* ad = discrete_.Ad.data();
+  const double* bd = discrete_.Bd.data();
+  double* x = x_.data();
+  switch (x_.size()) {  // n_act + 4: the chapter's second-order H(s) gives 6
+    case 4: zoh_update<4>(ad, bd, u, x); break;
+    case 5: zoh_update<5>(ad, bd, u, x); break;
+    case 6: zoh_update<6>(ad, bd, u, x); break;
+    case 7: zoh_update<7>(ad, bd, u, x); break;
+    case 8: zoh_update<8>(ad, bd, u, x); break;
+    default: zoh_update(x_.size(), ad, bd, u, x, x_next_.data()); break;
+  }
   time_s_ += h_s;
 }
 
@@ -113,11 +155,100 @@ Wrench Plant::sensor_wrench() const {
   return f;
 }
 
-std::int32_t Plant::sample_adc() { return bridge_.sample_counts(sensor_wrench(), noise_rng_); }
+// The ADC's fast path. The exact conversion (Bridge::sample_counts) is
+//   y = (inamp (w . f) + offset + noise_rms g) / full_scale * 2^(bits-1),  counts = nearbyint(y)
+// clipped to the rails, with f = [W sin th_r, W cos th_r, 0, WL cos th_r, WL sin th_r,
+// k_z (th_r - th_L)] (sensor_wrench) and g the next Box-Muller deviate. Only the integer
+// leaves the plant, so sample_adc() computes an estimate of y instead, with a bound `margin` on
+// its distance from the exact y, and returns nearbyint(estimate) whenever the estimate is more
+// than `margin` from a half-integer: the exact y then rounds to the same integer. Otherwise
+// (for the defaults about one sample in a thousand) it computes the exact y itself.
+// The estimate, in counts:
+//   torsion                 counts_per_twist (th_r - th_L), reassociated;
+//   bending and shear       their value and slope at an anchor angle th_a (C library sin and
+//                           cos, as in the exact path), expanded to first order in
+//                           d = th_r - th_a (remainder <= trig d^2 / 2, trig bounding the
+//                           terms and all their derivatives); re-anchored when d grows;
+//   noise                   Rng::box_muller_estimate of the same uniforms (within
+//                           Rng::kBoxMullerEstimateError);
+//   offset                  folded into the anchor value.
+// `margin` adds those bounds to a rounding allowance of 2^-40 of the magnitudes involved (both
+// computations round about 20 times, each by at most 2^-53 of a magnitude: a factor of ~200
+// to spare). The estimate needs no sin, cos or log and no division per sample, and its chain
+// from th_r to the counts is a few additions and multiplications long.
+void Plant::prepare_adc() {
+  const SensorConfig& sensor = config_.sensor;
+  const Eigen::Matrix<double, 1, 6>& w = bridge_.weights_V();
+  const double half_scale = std::ldexp(1.0, sensor.adc_bits - 1);
+  const double weight = config_.load.mass_kg * config_.gravity_m_s2;
+  const double weight_lever = weight * config_.load.axial_offset_m;
+  AdcFastPath& a = adc_;
+  a.counts_per_V = half_scale / sensor.adc_full_scale_V;
+  a.counts_per_bridge_V = a.counts_per_V * sensor.inamp_gain;
+  a.counts_per_twist = a.counts_per_bridge_V * w(5) * sensor.stiffness_Nm_per_rad;
+  a.noise_counts = a.counts_per_V * sensor.noise_rms_V;
+  a.trig_sin_V = w(0) * weight + w(4) * weight_lever;  // f0 = W sin, f4 = WL sin
+  a.trig_cos_V = w(1) * weight + w(3) * weight_lever;  // f1 = W cos, f3 = WL cos
+  a.min_counts = -static_cast<std::int64_t>(half_scale);
+  a.max_counts = static_cast<std::int64_t>(half_scale) - 1;
+  const double trig = std::fabs(a.counts_per_bridge_V) *
+                      (std::fabs(w(0) * weight) + std::fabs(w(4) * weight_lever) +
+                       std::fabs(w(1) * weight) + std::fabs(w(3) * weight_lever));
+  const double rounding = 0x1p-40;
+  const double noise = std::fabs(a.noise_counts);
+  a.e2 = 0.5 * trig * (1.0 + 0x1p-20);
+  a.e1 = trig * 0x1p-40;  // anchor values' error times d, their rounding
+  a.e_torsion = rounding;
+  a.e0 = trig * 0x1p-49 +  // the C library's sin and cos: within 2 ulps
+         rounding * (trig + std::fabs(a.counts_per_V * sensor.offset_V) + 9.0 * noise + 1.0) +
+         noise * Rng::kBoxMullerEstimateError * (1.0 + 0x1p-20);  // |g| < 8.7 (u >= 2^-54)
+  // Re-anchor where the remainder reaches 2^-9 counts.
+  a.reanchor_rad = trig > 0.0 ? std::min(0.5, std::sqrt(0x1p-9 / a.e2))
+                              : std::numeric_limits<double>::infinity();
+  anchor_adc(theta_rotor_rad());
+}
 
-std::int64_t Plant::encoder_counts() const {
-  const double cpr = static_cast<double>(config_.encoder_counts_per_rev);
-  return static_cast<std::int64_t>(std::floor(theta_rotor_rad() / (2.0 * jtf::kPi) * cpr));
+void Plant::anchor_adc(double theta_rad) {
+  AdcFastPath& a = adc_;
+  const double s = std::sin(theta_rad), c = std::cos(theta_rad);
+  a.anchor_rad = theta_rad;
+  a.anchor_counts = a.counts_per_bridge_V * (a.trig_sin_V * s + a.trig_cos_V * c) +
+                    a.counts_per_V * config_.sensor.offset_V;
+  a.slope_counts = a.counts_per_bridge_V * (a.trig_sin_V * c - a.trig_cos_V * s);
+}
+
+// The noise for the next 2 kNoisePairs conversions: the uniforms in the order Rng::gaussian()
+// draws them, and the estimates of the deviates in counts. One pass per stage, so that the
+// pairs' long but independent chains of operations overlap.
+void Plant::refill_noise() {
+  std::array<double, 2 * kNoisePairs> uniforms;
+  noise_rng_.uniforms(uniforms.data(), uniforms.size());
+  for (std::size_t i = 0; i < kNoisePairs; ++i) {
+    noise_u_radius_[i] = uniforms[2 * i];
+    noise_u_angle_[i] = uniforms[2 * i + 1];
+  }
+  std::array<double, kNoisePairs> radius;
+  for (std::size_t i = 0; i < kNoisePairs; ++i)
+    radius[i] = adc_.noise_counts * Rng::radius_estimate(noise_u_radius_[i]);
+  for (std::size_t i = 0; i < kNoisePairs; ++i) {
+    const NormalPair direction = Rng::direction_estimate(noise_u_angle_[i]);
+    noise_counts_[2 * i] = radius[i] * direction.first;
+    noise_counts_[2 * i + 1] = radius[i] * direction.second;
+  }
+  noise_next_ = 0;
+}
+
+// The conversion as Bridge::sample_counts computes it, with the exact deviate.
+std::int32_t Plant::sample_adc_exactly(std::size_t noise_index) {
+  const std::size_t n = noise_index / 2;
+  const NormalPair g = Rng::box_muller(noise_u_radius_[n], noise_u_angle_[n]);
+  anchor_adc(theta_rotor_rad());
+  return bridge_.sample_counts(sensor_wrench(), noise_index % 2 == 0 ? g.first : g.second);
+}
+
+std::int64_t Plant::encoder_counts_exactly() const {
+  return static_cast<std::int64_t>(
+      std::floor(theta_rotor_rad() / (2.0 * jtf::kPi) * counts_per_rev_));
 }
 
 void Plant::set_load_state(double theta_rad, double omega_rad_s) {

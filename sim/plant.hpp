@@ -11,7 +11,13 @@
 // the disturbance are held over each sub-step of at most max_step_s.
 #pragma once
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "sim/bridge.hpp"
 #include "sim/disturbance.hpp"
@@ -39,7 +45,10 @@ class Plant {
 
   Wrench sensor_wrench() const;  // f on the sensor: torsion and the link's bending
   const Bridge& bridge() const { return bridge_; }
-  std::int32_t sample_adc();            // one bridge conversion (with noise)
+  // One bridge conversion (with noise): bridge().sample_counts(sensor_wrench(), noise), the
+  // noise drawn as Rng::gaussian() draws it from the plant's noise seed. Both sample_adc() and
+  // encoder_counts() are fast paths (inline, below; see plant.cpp) that return the same counts.
+  std::int32_t sample_adc();
   std::int64_t encoder_counts() const;  // rotor encoder, floor-quantised
 
   // Sets the twist/velocity of the state directly (test rigs: an initial twist, a hammer).
@@ -48,6 +57,14 @@ class Plant {
  private:
   void prepare(double h_s);
   void step(double h_s);
+  void prepare_adc();
+  void anchor_adc(double theta_rad);
+  void refill_noise();
+  std::int32_t sample_adc_exactly(std::size_t noise_index);
+  std::int64_t encoder_counts_exactly() const;
+  // The nearest integer to y, if every value within `margin` of y rounds to it too (y is more
+  // than `margin` from a half-integer); false otherwise (and for NaN or |y| >= 2^62).
+  static bool nearest_integer_if_clear(double y, double margin, std::int64_t& nearest);
 
   PlantConfig config_;
   StateSpace actuator_;
@@ -62,6 +79,69 @@ class Plant {
   Bridge bridge_;
   Disturbance disturbance_;
   Rng noise_rng_;
+
+  // Constants of every step and conversion, computed once (by the same expressions).
+  double gravity_lever_ = 0.0;           // m g l
+  double coulomb_vs2_ = 0.0;             // v_s^2
+  double counts_per_rev_ = 0.0;          // encoder counts per revolution, as a double
+  double encoder_counts_per_rad_ = 0.0;  // counts_per_rev / (2 pi)
+
+  // The ADC's fast path (plant.cpp): the noise drawn ahead in batches of Box-Muller pairs, with
+  // their uniforms (for the exact deviate when needed) and estimates in counts.
+  static constexpr std::size_t kNoisePairs = 32;
+  std::array<double, kNoisePairs> noise_u_radius_{}, noise_u_angle_{};
+  std::array<double, 2 * kNoisePairs> noise_counts_{};
+  std::size_t noise_next_ = 2 * kNoisePairs;
+  struct AdcFastPath {
+    double counts_per_V = 0.0;                  // 2^(adc_bits-1) / adc_full_scale_V
+    double counts_per_bridge_V = 0.0;           // counts_per_V * inamp_gain
+    double counts_per_twist = 0.0;              // counts per rad of th_r - th_L (torsion)
+    double noise_counts = 0.0;                  // counts per unit deviate of the noise
+    double trig_sin_V = 0.0, trig_cos_V = 0.0;  // V (before the in-amp) per sin th_r, cos th_r
+    double anchor_rad = 0.0;     // th_r at which the bending/shear terms are expanded
+    double anchor_counts = 0.0;  // offset + bending/shear terms at the anchor, in counts
+    double slope_counts = 0.0;   // their derivative there, counts/rad
+    double e2 = 0.0, e1 = 0.0, e0 = 0.0, e_torsion = 0.0;  // error bound (plant.cpp)
+    double reanchor_rad = 0.0;  // re-anchor when th_r is farther than this from the anchor
+    std::int64_t min_counts = 0, max_counts = 0;  // the rails: -2^(adc_bits-1), 2^(adc_bits-1)-1
+  } adc_;
 };
+
+inline bool Plant::nearest_integer_if_clear(double y, double margin, std::int64_t& nearest) {
+  if (!(std::fabs(y) < 0x1p62)) return false;
+#if defined(__SSE2__)
+  const std::int64_t r = _mm_cvtsd_si64(_mm_set_sd(y));  // the current rounding: to nearest
+#else
+  const std::int64_t r = static_cast<std::int64_t>(std::nearbyint(y));
+#endif
+  nearest = r;
+  return std::fabs(y - static_cast<double>(r)) < 0.5 - margin;
+}
+
+inline std::int32_t Plant::sample_adc() {
+  if (noise_next_ == 2 * kNoisePairs) refill_noise();
+  const std::size_t k = noise_next_++;
+  const double th = theta_rotor_rad(), d = th - adc_.anchor_rad, abs_d = std::fabs(d);
+  const double torsion = adc_.counts_per_twist * (th - theta_load_rad());
+  const double y = (torsion + adc_.slope_counts * d) + (adc_.anchor_counts + noise_counts_[k]);
+  const double margin =
+      (adc_.e2 * abs_d + adc_.e1) * abs_d + adc_.e_torsion * std::fabs(torsion) + adc_.e0;
+  std::int64_t r;
+  if (!nearest_integer_if_clear(y, margin, r)) [[unlikely]]
+    return sample_adc_exactly(k);
+  if (!(abs_d <= adc_.reanchor_rad)) [[unlikely]]
+    anchor_adc(th);
+  return static_cast<std::int32_t>(std::clamp(r, adc_.min_counts, adc_.max_counts));
+}
+
+inline std::int64_t Plant::encoder_counts() const {
+  // floor(th / (2 pi) * cpr) as th * (cpr / (2 pi)): the two differ by a few ulps (margin
+  // 2^-45 relative), so the floor is the same unless the product lies that close to an integer.
+  const double y = theta_rotor_rad() * encoder_counts_per_rad_;
+  std::int64_t r;  // floor(y) = nearest(y - 1/2) when y is clear of the integers
+  if (!nearest_integer_if_clear(y - 0.5, 0x1p-45 * (std::fabs(y) + 1.0), r)) [[unlikely]]
+    return encoder_counts_exactly();
+  return r;
+}
 
 }  // namespace jtf::sim

@@ -1,10 +1,14 @@
-// Benchmarks: one full servo tick, and one plant step between ticks at 10 kHz.
+// Benchmarks: one full servo tick, one plant step between ticks at 10 kHz, and the two together
+// (the closed loop: one simulated joint tick).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "closed_loop/rig_config.hpp"
 #include "closed_loop/sim_joint.hpp"
+#include "common/constants.hpp"
 
 namespace {
 
@@ -61,6 +65,46 @@ void BM_SimStep(benchmark::State& state) {
       1.0e-4 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimStep);
+
+// One tick of the closed loop: servo tick + plant step (1e-4 s), the default rig (the 7.2 kg
+// link, Q = 1) in position mode tracking theta_d = 0.5 sin(2 pi t) rad, so the rotor and the
+// link keep moving (Coulomb friction and gravity away from zero) and the JTF term is busy. The
+// setpoints (with the rotor's feedforward, as the experiments send it) are precomputed for one
+// period so that the trajectory generator's sin() is not timed. realtime_x: simulated seconds
+// per wall-clock second.
+void BM_ClosedLoop(benchmark::State& state) {
+  const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
+  const std::unique_ptr<SimJoint> joint = make_running_joint();
+  const int rate = static_cast<int>(joint->servo.config.rate_Hz);
+  const double dt = 1.0 / rate, w = 2.0 * jtf::kPi, amplitude = 0.5;
+  std::vector<jtf::PositionSetpoint> setpoints(static_cast<std::size_t>(rate));
+  for (int k = 0; k < rate; ++k) {
+    const double t = k * dt;
+    const double theta = amplitude * std::sin(w * t), omega = amplitude * w * std::cos(w * t);
+    const double alpha = -w * w * theta;
+    const double tau_ff =
+        rig.plant.rotor.inertia_kgm2 * alpha + rig.plant.rotor.viscous_Nms_per_rad * omega;
+    setpoints[static_cast<std::size_t>(k)] = {static_cast<float>(theta), static_cast<float>(omega),
+                                              static_cast<float>(tau_ff)};
+  }
+  // Settle onto the trajectory (one period) before timing.
+  for (const jtf::PositionSetpoint& sp : setpoints) {
+    jtf::servo_set_position(joint->servo, sp);
+    joint->tick();
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    jtf::servo_set_position(joint->servo, setpoints[k]);
+    joint->tick();
+    benchmark::DoNotOptimize(joint->servo.tau_motor_cmd_Nm);
+    if (++k == setpoints.size()) k = 0;
+  }
+  if (joint->servo.faults != 0) state.SkipWithError("the joint faulted");
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["realtime_x"] =
+      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoop);
 
 }  // namespace
 
