@@ -6,13 +6,12 @@
 #include <algorithm>
 #include <bit>
 
+#include "common/constants.hpp"
 #include "firmware/faults.hpp"
 #include "firmware/servo.hpp"
 
 namespace jtf {
 namespace {
-
-constexpr float kTwoPi = 6.283185307f;
 
 // counts / cpr (truncated toward zero, as the / operator). A power-of-two cpr (the usual
 // encoder) takes the shift a compiler emits for a constant power-of-two divisor: the same
@@ -29,10 +28,10 @@ std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr) {
 // low-pass (the derivative-on-measurement filter of the PID).
 void update_encoder(Servo& s, std::int64_t counts) {
   const std::int64_t cpr = s.config.encoder.counts_per_rev;
-  const float rad_per_count = kTwoPi / static_cast<float>(cpr);
+  const float rad_per_count = kTwoPiF / static_cast<float>(cpr);
   const std::int64_t turns = whole_turns(counts, cpr);
-  s.theta_rad =
-      static_cast<float>(turns) * kTwoPi + static_cast<float>(counts - turns * cpr) * rad_per_count;
+  s.theta_rad = static_cast<float>(turns) * kTwoPiF +
+                static_cast<float>(counts - turns * cpr) * rad_per_count;
   if (s.have_encoder) {
     const float raw_rad_s =
         static_cast<float>(counts - s.encoder_counts) * rad_per_count * s.config.rate_Hz;
