@@ -50,6 +50,7 @@ add_subdirectory(firmware/can)
 add_subdirectory(firmware/cia402)
 add_subdirectory(hal)
 add_subdirectory(hal/loopback)
+add_subdirectory(hal/stm32f405)
 
 if(JTF_FUZZ)
   enable_testing()

@@ -75,3 +75,5 @@ foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_auto
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600
     ENVIRONMENT "JTF_BIN=${CMAKE_BINARY_DIR}/bin;VCAN_VM_TIMEOUT=540")
 endforeach()
+
+# hal/stm32f405: each board driver against a model of its registers in RAM (tests/stm32f405/).

@@ -1,0 +1,6 @@
+# The board backend: register-level drivers for the STM32F405 (reference manual RM0090).
+# Each driver is written against a reference to its register block (hal/stm32f405/registers/),
+# so the same source runs on the board (the block at its address) and in host tests (a model of
+# the peripheral in RAM). Built in every preset: host (for the driver tests), board and pil.
+add_library(jtf_stm32f405_registers INTERFACE)
+target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DIR})
