@@ -2,11 +2,9 @@
 // of the reference chapter, realised as a discrete cascade through the bilinear (Tustin) map
 //   s = c (z - 1) / (z + 1) = c d / (2 + d),  d = z - 1,
 //   c = 2 rate_Hz,  or  c = w_p / tan(w_p / (2 rate_Hz)) (pre-warped).
-// Design: validate; factor num and den in the s-plane (companion-matrix eigenvalues in double,
-// fixed-size Eigen storage, no heap); group roots into monic first/second-order factors; map each
-// section on its own straight into delta form (biquad.hpp) in double; round to float; put the
-// overall gain in `gain`.
-// Conventions:
+// Design: validate; factor num and den in the s-plane (polynomial_roots.hpp: double, no heap);
+// group roots into monic first/second-order factors; map each section on its own straight into
+// delta form (biquad.hpp) in double; round to float; put the overall gain in `gain`. Conventions:
 //  * The cascade gain is applied at the OUTPUT: y = gain * section[n-1](...section[0](x)).
 //  * Each section is scaled to unit gain at DC (else at high frequency, else at its resonance) so
 //    that signals inside the cascade stay near the input's size.
@@ -18,52 +16,17 @@
 #include <algorithm>
 #include <cmath>
 
-// Eigen's blocked Householder code (instantiated, never run for n <= 8) trips GCC 12's
-// -Wmaybe-uninitialized inside Eigen's own headers; silence that for Eigen only.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <Eigen/Eigenvalues>
-
 #include "common/constants.hpp"
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "firmware/polynomial_roots.hpp"
 
 namespace jtf {
 namespace {
 
 using Complex = std::complex<double>;
-using CompanionMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFilterOrder, kMaxFilterOrder>;
-
 constexpr double kStabilityMargin = 1e-9;  // a complex pole is stable if Re p < -margin |p|
-constexpr int kNewtonPolishSteps = 4;      // per root, after the eigenvalue solve
 
 double d(float v) { return static_cast<double>(v); }
 int clamped_count(int count) { return std::clamp(count, 0, kMaxBiquads); }
-
-// Forbids Eigen's heap for its lifetime. The board defines EIGEN_NO_MALLOC (a compile-time
-// ban); the host build uses Eigen's runtime switch, since its binaries also link the simulator's
-// dynamic matrices (see the top-level CMakeLists.txt).
-struct NoHeapScope {
-#ifdef EIGEN_RUNTIME_NO_MALLOC
-  bool previous = Eigen::internal::is_malloc_allowed();
-  NoHeapScope() { Eigen::internal::set_is_malloc_allowed(false); }
-  ~NoHeapScope() { Eigen::internal::set_is_malloc_allowed(previous); }
-  NoHeapScope(const NoHeapScope&) = delete;
-  NoHeapScope& operator=(const NoHeapScope&) = delete;
-#endif
-};
-
-// Roots of a real polynomial: the real ones, and one member of each complex-conjugate pair.
-struct Roots {
-  double real[kMaxFilterOrder] = {};
-  int real_count = 0;
-  Complex pair[kMaxBiquads] = {};
-  int pair_count = 0;
-};
 
 // Monic factor c[0] s^2 + c[1] s + c[2]: order 2 has c[0] = 1; order 1 is {0, 1, -r}; order 0 is 1.
 struct Factor {
@@ -71,72 +34,12 @@ struct Factor {
   int order = 0;
 };
 
-// Horner evaluation of c[0] s^(len-1) + ... + c[len-1], and of its derivative.
-Complex evaluate(const double* c, int len, Complex s, Complex* derivative = nullptr) {
-  Complex value = 0.0, slope = 0.0;
-  for (int k = 0; k < len; ++k) {
-    slope = slope * s + value;
-    value = value * s + c[k];
-  }
-  if (derivative != nullptr) *derivative = slope;
-  return value;
-}
-
-// Newton steps on the unscaled polynomial, each kept only if it reduces |p(root)|.
-Complex polish(const double* c, int degree, Complex root) {
-  for (int step = 0; step < kNewtonPolishSteps; ++step) {
-    Complex slope;
-    const Complex value = evaluate(c, degree + 1, root, &slope);
-    if (value == 0.0 || slope == 0.0) break;
-    const Complex next = root - value / slope;
-    if (!(std::abs(evaluate(c, degree + 1, next)) < std::abs(value))) break;
-    root = next;
-  }
-  return root;
-}
-
-// Roots of c[0] s^n + ... + c[n] (c[0] != 0, c[n] != 0, n <= 8), appended to `roots`. The
-// variable is scaled, s = sigma t with |constant term| = 1, to balance the companion matrix.
-bool find_roots(const double* c, int degree, Roots& roots) {
-  if (degree == 0) return true;
-  if (degree == 1) {
-    roots.real[roots.real_count++] = -c[1] / c[0];
-    return true;
-  }
-  const double sigma = std::pow(std::abs(c[degree] / c[0]), 1.0 / degree);
-  CompanionMatrix companion = CompanionMatrix::Zero(degree, degree);
-  double sigma_power = 1.0;
-  for (int k = 1; k <= degree; ++k) {
-    sigma_power *= sigma;
-    companion(0, k - 1) = -c[k] / (c[0] * sigma_power);
-    if (k < degree) companion(k, k - 1) = 1.0;
-  }
-  const NoHeapScope no_heap;  // Eigen asserts (in builds with asserts) if it touches the heap
-  Eigen::EigenSolver<CompanionMatrix> solver(degree);  // storage within the fixed maximum size
-  solver.compute(companion, /*computeEigenvectors=*/false);
-  if (solver.info() != Eigen::Success) return false;
-  const int pairs_before = roots.pair_count;
-  int lower_count = 0;
-  for (int i = 0; i < degree; ++i) {
-    const Complex eigenvalue = solver.eigenvalues()(i) * sigma;
-    if (!std::isfinite(eigenvalue.real()) || !std::isfinite(eigenvalue.imag())) return false;
-    if (eigenvalue.imag() == 0.0) {  // Eigen gives real eigenvalues an exact zero imaginary part
-      roots.real[roots.real_count++] = polish(c, degree, eigenvalue).real();
-    } else if (eigenvalue.imag() < 0.0) {
-      ++lower_count;
-    } else if (roots.pair_count < kMaxBiquads) {
-      roots.pair[roots.pair_count++] = polish(c, degree, eigenvalue);
-    }
-  }
-  return lower_count == roots.pair_count - pairs_before;  // every pair seen from both sides
-}
-
 // Complex pairs first, then real roots two by two, then a leftover first-order factor (last).
 // Real roots are sorted by magnitude; the leftover takes the slowest, and pairs are formed
 // outside-in (slowest with fastest). (This pairing was chosen for the z form, whose DC
 // denominator 1 + a1 + a2 float held only to 2^-25 absolute; the delta form holds A2 to full
 // relative precision whatever the pairing, and the order is kept so the sections do not move.)
-int make_factors(const Roots& roots, Factor* factors) {
+int make_factors(const PolynomialRoots& roots, Factor* factors) {
   int count = 0;
   for (int i = 0; i < roots.pair_count; ++i) {
     factors[count++] = {{1.0, -2.0 * roots.pair[i].real(), std::norm(roots.pair[i])}, 2};
@@ -285,8 +188,8 @@ bool make_continuous_tf(const double* num, int num_len, const double* den, int d
 
 std::complex<double> continuous_response(const ContinuousTf& tf, std::complex<double> s) {
   const int top = kMaxFilterOrder + 1;
-  return evaluate(tf.num, std::clamp(tf.num_len, 0, top), s) /
-         evaluate(tf.den, std::clamp(tf.den_len, 0, top), s);
+  return evaluate_polynomial(tf.num, std::clamp(tf.num_len, 0, top), s) /
+         evaluate_polynomial(tf.den, std::clamp(tf.den_len, 0, top), s);
 }
 
 const char* to_string(FilterDesignError error) {
@@ -335,12 +238,13 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
   for (int k = 1; k <= den_degree; ++k) {
     if (den[k] == 0.0 || std::signbit(den[k]) != std::signbit(den[0])) return E::kUnstable;
   }
-  Roots poles;
-  if (!find_roots(den, den_degree, poles)) return E::kRootFindingFailed;
+  PolynomialRoots poles;
+  if (!find_polynomial_roots(den, den_degree, poles)) return E::kRootFindingFailed;
   for (int i = 0; i < poles.real_count; ++i)
     if (!(poles.real[i] < 0.0)) return E::kUnstable;
   for (int i = 0; i < poles.pair_count; ++i) {
-    if (!(poles.pair[i].real() < -kStabilityMargin * std::abs(poles.pair[i]))) return E::kUnstable;
+    if (!(poles.pair[i].real() < -kStabilityMargin * std::sqrt(std::norm(poles.pair[i]))))
+      return E::kUnstable;
   }
   if (num_len == 0) {  // Q = 0: count 0, gain 0
     out = BiquadCascade{};
@@ -349,11 +253,11 @@ FilterDesignError tustin_design(const ContinuousTf& tf, double rate_Hz, double p
 
   // Zeros: those at s = 0 exactly (trailing zero coefficients), then the others.
   int num_degree = num_len - 1;
-  Roots zeros;
+  PolynomialRoots zeros;
   for (; num_degree > 0 && num[num_degree] == 0.0; --num_degree) {
     zeros.real[zeros.real_count++] = 0.0;
   }
-  if (!find_roots(num, num_degree, zeros)) return E::kRootFindingFailed;
+  if (!find_polynomial_roots(num, num_degree, zeros)) return E::kRootFindingFailed;
 
   // One section per denominator factor. Numerator factors go to the quadratic sections in order,
   // a first-order one to the first-order section if there is one; the rest get numerator 1.
