@@ -1,6 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(jtf VERSION 0.1.0 LANGUAGES CXX)
 
+# "" (the host), board (the image to flash) or pil (the processor-in-the-loop image for QEMU):
+# the presets board and pil set it together with toolchain/arm-none-eabi.cmake.
+set(JTF_TARGET "" CACHE STRING "Cross target: empty (host), board or pil")
+
 # JTF: joint-torque-feedback servo firmware, its simulated joint and host tools.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,14 +26,10 @@ if(JTF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-
-# Eigen code computes the same bits on the host and on the board (no SSE paths).
-# Heap checks: a host binary links the firmware with the simulator's dynamic Eigen matrices, and
-# EIGEN_NO_MALLOC in some translation units only would give Eigen's inline malloc check two
-# definitions (an ODR violation: the sim then aborts in Debug builds). So the host uses Eigen's
-# runtime form of the same check everywhere, and the firmware forbids the heap around its Eigen
-# code (firmware/biquad.cpp); the board build defines EIGEN_NO_MALLOC itself.
+# Eigen (the simulator and host tools only: the core uses none) computes without SSE paths, and
+# the host checks its heap use at run time (EIGEN_RUNTIME_NO_MALLOC: a host binary links the
+# simulator's dynamic matrices, so the compile-time EIGEN_NO_MALLOC cannot be used there; the
+# board toolchain defines it).
 add_compile_definitions(EIGEN_DONT_VECTORIZE EIGEN_RUNTIME_NO_MALLOC)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -41,6 +41,7 @@ include(JtfFlags)  # jtf_core_flags, jtf_host_flags
 
 option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
 if(JTF_HOST)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the simulator's plant (the core uses no Eigen)
   find_package(yaml-cpp REQUIRED)
 endif()
 
@@ -57,6 +58,15 @@ if(JTF_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The board and the processor-in-the-loop scenario (pil/ is built on the host too, for the twin).
+if(JTF_TARGET STREQUAL "board" OR JTF_TARGET STREQUAL "pil")
+  enable_testing()
+  add_subdirectory(board)
+  add_subdirectory(pil)
+elseif(NOT JTF_TARGET STREQUAL "")
+  message(FATAL_ERROR "JTF_TARGET must be empty, board or pil, got '${JTF_TARGET}'")
+endif()
+
 if(JTF_HOST)
   find_package(CLI11 REQUIRED)
   find_package(GTest REQUIRED)
@@ -65,6 +75,7 @@ if(JTF_HOST)
   add_subdirectory(hal/sim)
   add_subdirectory(hal/linux)
   add_subdirectory(closed_loop)
+  add_subdirectory(pil)
   add_subdirectory(tools)
   enable_testing()
   add_subdirectory(tests)

@@ -19,6 +19,7 @@ endfunction()
 # firmware/: the servo core on fake devices (tests/firmware_fakes.hpp).
 jtf_test(test_biquad LABEL unit LINK jtf_firmware)
 jtf_test(test_polynomial_roots LABEL unit LINK jtf_firmware)
+jtf_test(test_portable_math LABEL unit LINK jtf_common)
 jtf_test(test_torque_sensor LABEL unit LINK jtf_firmware)
 jtf_test(test_supervisor LABEL unit LINK jtf_firmware)
 jtf_test(test_servo_commands LABEL unit LINK jtf_firmware)

@@ -16,6 +16,8 @@ rules=(
   "hal/|common/|${interfaces}"                              # the interfaces
   "firmware/|common/|${interfaces}|firmware/"               # the core
   "sim/|common/|sim/"                                       # physics only
+  "board/|common/|hal/|firmware/|board/"                    # core + the board backend: images
+  "pil/|common/|hal/|firmware/|board/|pil/"                 # core + board + its own small plant
   "closed_loop/|common/|hal/|firmware/|sim/|closed_loop/"   # core + backend + plant
   "tools/|common/|hal/|firmware/|sim/|closed_loop/|tools/"  # host tools, above all
   "tests/|.*"

@@ -1,0 +1,69 @@
+/* The STM32F405's memory (RM0090 2.3: 1 MB flash at 0x08000000, 128 KB SRAM at 0x20000000, 64 KB
+   CCM at 0x10000000) and the image's layout: the vector table first in flash, .data copied from
+   flash to SRAM by the reset handler (board/startup.cpp), .bss zeroed, the main stack at the top
+   of SRAM. No heap: nothing defines `end` or a heap region, so a program that pulls in malloc
+   (newlib's _sbrk needs `end`) or operator new does not link. Nothing is placed in CCM (QEMU 7.2
+   does not map it). */
+ENTRY(reset_handler)
+
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
+  SRAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
+  CCM (rw)    : ORIGIN = 0x10000000, LENGTH = 64K
+}
+
+main_stack_size = 16K;
+
+SECTIONS
+{
+  .vectors : ALIGN(4)
+  {
+    KEEP(*(.vectors))
+  } > FLASH
+
+  .text : ALIGN(4)
+  {
+    *(.text .text.*)
+    *(.rodata .rodata.*)
+    KEEP(*(.init)) KEEP(*(.fini))
+  } > FLASH
+
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+
+  .init_array : ALIGN(4)
+  {
+    init_array_start = .;
+    KEEP(*(SORT(.init_array.*)))
+    KEEP(*(.init_array))
+    init_array_end = .;
+  } > FLASH
+
+  .data : ALIGN(4)
+  {
+    data_start = .;
+    *(.data .data.*)
+    . = ALIGN(4);
+    data_end = .;
+  } > SRAM AT > FLASH
+  data_load = LOADADDR(.data);
+
+  .bss (NOLOAD) : ALIGN(4)
+  {
+    bss_start = .;
+    *(.bss .bss.*)
+    *(COMMON)
+    . = ALIGN(4);
+    bss_end = .;
+  } > SRAM
+
+  .stack (NOLOAD) : ALIGN(8)
+  {
+    . = . + main_stack_size;
+    stack_top = .;
+  } > SRAM
+
+  ASSERT(stack_top <= ORIGIN(SRAM) + LENGTH(SRAM), "static RAM and the stack exceed the SRAM")
+
+  /DISCARD/ : { *(.ARM.attributes) }
+}

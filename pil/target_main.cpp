@@ -1,0 +1,118 @@
+// jtf-pil.elf: the processor-in-the-loop scenario (scenario.hpp) on the emulated STM32F405
+// (QEMU netduinoplus2). SysTick interrupts at the servo rate run one scenario tick each (QEMU's
+// TIM2 fires, but not at the rate PSC/ARR give on the chip: ../shared notes); image_main() sleeps
+// between them. Under -icount shift=0 one instruction is 1 ns of virtual time and SysTick counts
+// the 168 MHz core clock, so the SysTick counts spent in the tick give its instruction count:
+// instructions = counts * 1000 / 168. Prints the result line over semihosting and exits with the
+// scenario's status. The fault to inject comes from QEMU's -append ("fault=bridge_open").
+#include <cstdint>
+#include <cstring>
+
+#include "board/semihosting.hpp"
+#include "board/startup.hpp"
+#include "hal/stm32f405/registers/core.hpp"
+#include "pil/scenario.hpp"
+
+namespace {
+
+namespace reg = jtf::hal::stm32f405::registers;
+namespace semihosting = jtf::board::semihosting;
+
+constexpr std::uint32_t kCoreClockHz = 168000000;  // QEMU netduinoplus2's SysTick clock
+constexpr std::uint32_t kTickHz = 10000;
+constexpr std::uint32_t kReload = kCoreClockHz / kTickHz - 1;
+constexpr std::uint32_t kCountFlag = 1u << 16;
+
+reg::SysTick& systick() { return *reinterpret_cast<reg::SysTick*>(reg::kSysTickBase); }
+
+// Counts up within one SysTick period (VAL counts down from LOAD).
+std::uint32_t elapsed_counts() { return kReload - systick().VAL; }
+
+jtf::pil::Scenario* scenario = nullptr;
+volatile bool finished = false;
+volatile std::uint32_t overruns = 0;
+
+jtf::pil::ScenarioConfig config_from_command_line() {
+  jtf::pil::ScenarioConfig config;
+  char line[96] = {};
+  if (!semihosting::command_line(line, sizeof line)) return config;
+  const char* key = std::strstr(line, "fault=");
+  if (key == nullptr) return config;
+  char name[32] = {};
+  for (std::size_t i = 0; i + 1 < sizeof name && key[6 + i] != '\0' && key[6 + i] != ' '; ++i)
+    name[i] = key[6 + i];
+  if (!jtf::pil::parse_fault(name, config.fault)) {
+    semihosting::write0("pil: unknown fault in the command line\n");
+    semihosting::exit(2);
+  }
+  return config;
+}
+
+void print_result() {
+  char line[200];
+  jtf::pil::format_result_line(scenario->result(), line, sizeof line);
+  const std::uint32_t ticks = scenario->result().ticks;
+  // counts * 1000 / 168 per tick, rounded.
+  const std::uint64_t full = (scenario->full_counts() * 1000 + 84 * ticks) / (168ull * ticks);
+  const std::uint64_t servo = (scenario->servo_counts() * 1000 + 84 * ticks) / (168ull * ticks);
+  const std::uint64_t worst = (scenario->max_full_counts() * 1000ull + 84) / 168;
+  char digits[3][24];
+  for (int k = 0; k < 3; ++k) {
+    std::uint64_t v = k == 0 ? full : k == 1 ? servo : worst;
+    char tmp[24];
+    int n = 0;
+    do {
+      tmp[n++] = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v != 0);
+    for (int i = 0; i < n; ++i) digits[k][i] = tmp[n - 1 - i];
+    digits[k][n] = '\0';
+  }
+  semihosting::write0(line);
+  semihosting::write0(" instructions_per_tick=");
+  semihosting::write0(digits[0]);
+  semihosting::write0("\npil: servo_tick_instructions=");
+  semihosting::write0(digits[1]);
+  semihosting::write0(" max_tick_instructions=");
+  semihosting::write0(digits[2]);
+  semihosting::write0(overruns != 0 ? " overruns=yes\n" : " overruns=0\n");
+}
+
+}  // namespace
+
+extern "C" void systick_handler() {
+  if (finished) return;
+  // COUNTFLAG (CTRL bit 16) is set by every wrap and cleared by reading CTRL: read here, it
+  // clears the wrap that started this tick; set again at the end, the next period began before
+  // the tick finished (an overrun).
+  (void)systick().CTRL;
+  scenario->tick();
+  if ((systick().CTRL & kCountFlag) != 0) overruns = overruns + 1;
+  if (scenario->done()) finished = true;
+}
+
+[[noreturn]] void jtf::board::unexpected_interrupt() {
+  semihosting::write0("pil: unexpected exception or interrupt\n");
+  semihosting::exit(3);
+}
+
+[[noreturn]] void jtf::board::halt(int code) { semihosting::exit(code); }
+
+int jtf::board::image_main() {
+  static jtf::pil::Scenario instance(config_from_command_line(), elapsed_counts, kReload + 1);
+  scenario = &instance;
+  if (!scenario->init()) {
+    semihosting::write0("pil: the servo refused the scenario's configuration\n");
+    return 2;
+  }
+  systick().LOAD = kReload;
+  systick().VAL = 0;
+  systick().CTRL = reg::kSysTickEnable | reg::kSysTickInterrupt | reg::kSysTickProcessorClock;
+  // Every tick runs in the SysTick handler. The idle loop spins rather than sleeping: under
+  // -icount a WFI lets QEMU warp the virtual clock past the next SysTick deadline (measured: 52
+  // of 20,000 ticks then entered late, which the overrun check rightly reports).
+  while (!finished) asm volatile("nop");
+  systick().CTRL = 0;
+  print_result();
+  return scenario->exit_code() != 0 ? 1 : (overruns != 0 ? 4 : 0);
+}
