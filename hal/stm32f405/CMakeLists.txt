@@ -4,3 +4,8 @@
 # the peripheral in RAM). Built in every preset: host (for the driver tests), board and pil.
 add_library(jtf_stm32f405_registers INTERFACE)
 target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DIR})
+
+# The flash controller (flash_controller.hpp); tests/test_flash_controller.cpp.
+add_library(jtf_stm32f405_flash STATIC flash_controller.cpp)
+target_link_libraries(jtf_stm32f405_flash PUBLIC jtf_hal jtf_stm32f405_registers
+                      PRIVATE jtf_core_flags)
