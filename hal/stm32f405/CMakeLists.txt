@@ -4,3 +4,8 @@
 # the peripheral in RAM). Built in every preset: host (for the driver tests), board and pil.
 add_library(jtf_stm32f405_registers INTERFACE)
 target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DIR})
+
+# bxCAN (RM0090 chapter 32): hal::CanBus on CAN1 / CAN2.
+add_library(jtf_stm32f405_bxcan STATIC bxcan.cpp)
+target_link_libraries(jtf_stm32f405_bxcan PUBLIC jtf_hal jtf_stm32f405_registers
+                      PRIVATE jtf_core_flags)
