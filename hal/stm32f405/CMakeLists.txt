@@ -9,4 +9,7 @@ target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DI
 # param_store.hpp); tests/test_flash_controller.cpp, tests/test_param_store.cpp.
 add_library(jtf_stm32f405_flash STATIC flash_controller.cpp param_store.cpp)
 target_link_libraries(jtf_stm32f405_flash PUBLIC jtf_hal jtf_stm32f405_registers
+# bxCAN (RM0090 chapter 32): hal::CanBus on CAN1 / CAN2.
+add_library(jtf_stm32f405_bxcan STATIC bxcan.cpp)
+target_link_libraries(jtf_stm32f405_bxcan PUBLIC jtf_hal jtf_stm32f405_registers
                       PRIVATE jtf_core_flags)
