@@ -77,3 +77,4 @@ foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_auto
 endforeach()
 
 # hal/stm32f405: each board driver against a model of its registers in RAM (tests/stm32f405/).
+jtf_test(test_stm32_clock LABEL unit LINK jtf_stm32f405_drivers)

@@ -4,3 +4,12 @@
 # the peripheral in RAM). Built in every preset: host (for the driver tests), board and pil.
 add_library(jtf_stm32f405_registers INTERFACE)
 target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DIR})
+
+# The clock tree, the bridge ADC and encoder on SPI, the watchdog and the tick timer.
+add_library(jtf_stm32f405_drivers STATIC clock.cpp)
+target_link_libraries(jtf_stm32f405_drivers PUBLIC jtf_hal jtf_stm32f405_registers
+                      PRIVATE jtf_core_flags)
+# Built without RTTI (core flags): host code under UBSan must not check its vptrs.
+if(JTF_SANITIZE)
+  target_compile_options(jtf_stm32f405_drivers INTERFACE -fno-sanitize=vptr)
+endif()
