@@ -79,5 +79,6 @@ endforeach()
 # hal/stm32f405: each board driver against a model of its registers in RAM (tests/stm32f405/).
 jtf_test(test_stm32_clock LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_ads131m02 LABEL unit LINK jtf_stm32f405_drivers)
+jtf_test(test_as5047p LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_iwdg LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_tick_timer LABEL unit LINK jtf_stm32f405_drivers)

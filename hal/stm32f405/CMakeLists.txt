@@ -6,7 +6,8 @@ add_library(jtf_stm32f405_registers INTERFACE)
 target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DIR})
 
 # The clock tree, the bridge ADC and encoder on SPI, the watchdog and the tick timer.
-add_library(jtf_stm32f405_drivers STATIC clock.cpp ads131m02.cpp iwdg.cpp tick_timer.cpp)
+add_library(jtf_stm32f405_drivers STATIC clock.cpp ads131m02.cpp as5047p.cpp iwdg.cpp
+                                         tick_timer.cpp)
 target_link_libraries(jtf_stm32f405_drivers PUBLIC jtf_hal jtf_stm32f405_registers
                       PRIVATE jtf_core_flags)
 # Built without RTTI (core flags): host code under UBSan must not check its vptrs.
