@@ -9,7 +9,22 @@ target_include_directories(jtf_stm32f405_registers INTERFACE ${PROJECT_SOURCE_DI
 # param_store.hpp); tests/test_flash_controller.cpp, tests/test_param_store.cpp.
 add_library(jtf_stm32f405_flash STATIC flash_controller.cpp param_store.cpp)
 target_link_libraries(jtf_stm32f405_flash PUBLIC jtf_hal jtf_stm32f405_registers
+                      PRIVATE jtf_core_flags)
+
 # bxCAN (RM0090 chapter 32): hal::CanBus on CAN1 / CAN2.
 add_library(jtf_stm32f405_bxcan STATIC bxcan.cpp)
 target_link_libraries(jtf_stm32f405_bxcan PUBLIC jtf_hal jtf_stm32f405_registers
                       PRIVATE jtf_core_flags)
+
+# The clock tree, the bridge ADC and encoder on SPI, the watchdog and the tick timer.
+add_library(jtf_stm32f405_drivers STATIC clock.cpp ads131m02.cpp as5047p.cpp iwdg.cpp
+                                         tick_timer.cpp)
+target_link_libraries(jtf_stm32f405_drivers PUBLIC jtf_hal jtf_stm32f405_registers
+                      PRIVATE jtf_core_flags)
+
+# Built without RTTI (core flags): host code under UBSan must not check their vptrs.
+if(JTF_SANITIZE)
+  foreach(driver jtf_stm32f405_flash jtf_stm32f405_bxcan jtf_stm32f405_drivers)
+    target_compile_options(${driver} INTERFACE -fno-sanitize=vptr)
+  endforeach()
+endif()
