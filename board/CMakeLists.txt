@@ -24,3 +24,13 @@ function(jtf_board_image name)
     COMMAND ${CMAKE_SIZE} ${elf}
     VERBATIM)
 endfunction()
+
+if(JTF_TARGET STREQUAL "board")
+  jtf_board_image(jtf-board main.cpp
+                  LINK jtf_can jtf_cia402 jtf_firmware jtf_stm32f405_drivers jtf_stm32f405_bxcan)
+  add_test(NAME board_image COMMAND ${PROJECT_SOURCE_DIR}/tests/board/check_image.sh
+                                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/jtf-board.elf)
+  add_test(NAME board_heap_does_not_link
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/board/heap_does_not_link.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(board_image board_heap_does_not_link PROPERTIES LABELS board)
+endif()

@@ -11,4 +11,16 @@ endif()
 
 if(JTF_TARGET STREQUAL "pil")
   jtf_board_image(jtf-pil target_main.cpp LINK jtf_pil_scenario jtf_board_semihosting)
+  # The host twin comes from the host preset's build (tools/run.sh test builds it first).
+  set(JTF_PIL_HOST_TWIN ${PROJECT_SOURCE_DIR}/build/host/bin/jtf-pil-host
+      CACHE FILEPATH "jtf-pil-host, built by the host preset")
+  foreach(fault none bridge_open setpoint_watchdog)
+    add_test(NAME pil_${fault}
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/pil/run_pil.sh
+                     ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/jtf-pil.elf ${JTF_PIL_HOST_TWIN} ${fault})
+    set_tests_properties(pil_${fault} PROPERTIES LABELS pil TIMEOUT 150)
+  endforeach()
+  add_test(NAME pil_image COMMAND ${PROJECT_SOURCE_DIR}/tests/board/check_image.sh
+                                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/jtf-pil.elf)
+  set_tests_properties(pil_image PROPERTIES LABELS pil)
 endif()

@@ -87,3 +87,6 @@ jtf_test(test_ads131m02 LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_as5047p LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_iwdg LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_tick_timer LABEL unit LINK jtf_stm32f405_drivers)
+
+# pil/: the processor-in-the-loop scenario on the host (the target side: ctest -L pil, preset pil).
+jtf_test(test_pil LABEL simulation LINK jtf_pil_scenario jtf_sim)

@@ -8,7 +8,7 @@
 namespace {
 
 using namespace jtf::hal::stm32f405;
-using namespace jtf::hal::stm32f405::regs;
+using namespace jtf::hal::stm32f405::registers;
 using jtf::test::GpioModel;
 using jtf::test::SpiModel;
 

@@ -10,10 +10,10 @@
 namespace {
 
 using namespace jtf::hal::stm32f405;
-using namespace jtf::hal::stm32f405::regs;
+using namespace jtf::hal::stm32f405::registers;
 using jtf::test::IwdgModel;
 
-constexpr double kLsiPeriod_us = 1e6 / kLsiNominal_Hz;  // 31.25 us
+constexpr double kLsiPeriod_us = 1e6 / kLsiNominalHz;  // 31.25 us
 
 TEST(Iwdg, RegistersForTheServoTimeoutsAreWithinOneLsiPeriod) {
   for (const std::uint32_t timeout_us : {2'000u, 5'000u, 10'000u, 50'000u, 100'000u}) {
@@ -21,7 +21,7 @@ TEST(Iwdg, RegistersForTheServoTimeoutsAreWithinOneLsiPeriod) {
     IndependentWatchdog watchdog(model.iwdg);
     ASSERT_EQ(watchdog.start(timeout_us), IwdgStatus::kRunning) << timeout_us;
     EXPECT_EQ(model.iwdg.PR, 0u) << "the finest prescaler (/4) reaches 512 ms";
-    EXPECT_NEAR(model.timeout_us(kLsiNominal_Hz), timeout_us, kLsiPeriod_us) << timeout_us;
+    EXPECT_NEAR(model.timeout_us(kLsiNominalHz), timeout_us, kLsiPeriod_us) << timeout_us;
     EXPECT_EQ(model.iwdg.KR, kIwdgKeyRefresh);  // the last key: the counter reloaded
   }
   // 2 ms = 64 LSI periods = 16 counts of /4; 100 ms = 800 counts.
@@ -61,7 +61,7 @@ TEST(Iwdg, AnUpdateThatNeverFinishesIsReportedNotWaitedFor) {
   IwdgModel model;
   model.stuck_update();
   IndependentWatchdog watchdog(model.iwdg);
-  EXPECT_EQ(watchdog.start(10'000, kLsiNominal_Hz, 100), IwdgStatus::kUpdateTimeout);
+  EXPECT_EQ(watchdog.start(10'000, kLsiNominalHz, 100), IwdgStatus::kUpdateTimeout);
   EXPECT_EQ(model.iwdg.RLR, 79u);
 }
 

@@ -8,7 +8,7 @@
 namespace {
 
 using namespace jtf::hal::stm32f405;
-using namespace jtf::hal::stm32f405::regs;
+using namespace jtf::hal::stm32f405::registers;
 using jtf::test::RccModel;
 
 // Runs the start-up with the model settling between polls; counts the polls.

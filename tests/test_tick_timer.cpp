@@ -9,7 +9,7 @@
 namespace {
 
 using namespace jtf::hal::stm32f405;
-using namespace jtf::hal::stm32f405::regs;
+using namespace jtf::hal::stm32f405::registers;
 using jtf::test::TimModel;
 
 TEST(TickTimer, TenKilohertzFrom84MHzIsExact) {

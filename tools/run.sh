@@ -2,11 +2,13 @@
 # The project's two commands:
 #   tools/run.sh demo   run the chapter's experiments on the simulated joint, print a table,
 #                       write CSVs and SVG plots under out/
-#   tools/run.sh test   build and run every test (ctest): the host suites, the fuzz targets
-#                       briefly, then the lint; non-zero exit on any failure
+#   tools/run.sh test   build and run every test (ctest): the host suites, the board image's
+#                       checks, processor-in-the-loop in QEMU, the fuzz targets briefly, then the
+#                       lint; non-zero exit on any failure
 # Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
 #       fuzz [seconds] (each libFuzzer target for longer, default 120 s) |
-#       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh)
+#       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh) |
+#       flash [st-flash|openocd|dfu] (build the board image and write it to the board: README)
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,11 +16,13 @@ cd "$(dirname "$0")/.."
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
           libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
-          clang-tidy)
+          clang-tidy gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+          qemu-system-arm)
+flash_packages=(stlink-tools openocd dfu-util)
 
 install_missing() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "${packages[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -43,6 +47,10 @@ case "$cmd" in
     install_missing
     build host
     ctest --preset host -j "$(nproc)"
+    build board
+    ctest --preset board
+    build pil
+    ctest --preset pil -j "$(nproc)"
     build fuzz
     ctest --preset fuzz
     tools/lint.sh build/host
@@ -75,5 +83,17 @@ case "$cmd" in
     build host >/dev/null
     build/host/bin/jtf_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
     ;;
-  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench|fuzz [seconds]|lint" >&2; exit 2 ;;
+  flash)
+    install_missing "${flash_packages[@]}"
+    build board
+    image=build/board/bin/jtf-board
+    case "${2:-st-flash}" in
+      st-flash) st-flash --reset write "$image.bin" 0x08000000 ;;
+      openocd) openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+                 -c "program $image.elf verify reset exit" ;;
+      dfu) dfu-util -a 0 -d 0483:df11 -s 0x08000000:leave -D "$image.bin" ;;
+      *) echo "usage: tools/run.sh flash [st-flash|openocd|dfu]" >&2; exit 2 ;;
+    esac
+    ;;
+  *) echo "usage: tools/run.sh demo|test|build [preset]|asan|bench|fuzz [seconds]|lint|flash [tool]" >&2; exit 2 ;;
 esac

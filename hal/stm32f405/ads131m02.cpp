@@ -2,7 +2,7 @@
 
 namespace jtf::hal::stm32f405 {
 
-using namespace regs;
+using namespace registers;
 
 namespace {
 
@@ -77,7 +77,7 @@ void Ads131m02::on_spi_irq() {
 
 void Ads131m02::finish_frame() {
   std::uint8_t b[kFrameBytes];
-  for (unsigned i = 0; i < kFrameHalfwords; ++i) {
+  for (std::size_t i = 0; i < kFrameHalfwords; ++i) {
     b[2 * i] = static_cast<std::uint8_t>(rx_[i] >> 8);
     b[2 * i + 1] = static_cast<std::uint8_t>(rx_[i]);
   }

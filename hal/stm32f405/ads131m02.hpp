@@ -54,7 +54,7 @@ class Ads131m02 final : public jtf::hal::BridgeAdc {
   };
 
   // cs_port/cs_pin: the chip select, driven through BSRR (the board sets the pin mux).
-  Ads131m02(regs::Spi& spi, regs::Gpio& cs_port, unsigned cs_pin);
+  Ads131m02(registers::Spi& spi, registers::Gpio& cs_port, unsigned cs_pin);
 
   // SPI mode 1 master at f_PCLK / 2^(br+1) (the device takes up to 25 MHz), CS high.
   void start(std::uint32_t spi_br);
@@ -78,8 +78,8 @@ class Ads131m02 final : public jtf::hal::BridgeAdc {
  private:
   void finish_frame();
 
-  regs::Spi& spi_;
-  regs::Gpio& cs_port_;
+  registers::Spi& spi_;
+  registers::Gpio& cs_port_;
   unsigned cs_pin_;
 
   // ISR side only.

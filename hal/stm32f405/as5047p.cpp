@@ -2,7 +2,7 @@
 
 namespace jtf::hal::stm32f405 {
 
-using namespace regs;
+using namespace registers;
 
 namespace {
 

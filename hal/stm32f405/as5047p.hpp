@@ -56,7 +56,7 @@ class As5047p final : public jtf::hal::Encoder {
   };
 
   // cs_port/cs_pin: the chip select, driven through BSRR (the board sets the pin mux).
-  As5047p(regs::Spi& spi, regs::Gpio& cs_port, unsigned cs_pin);
+  As5047p(registers::Spi& spi, registers::Gpio& cs_port, unsigned cs_pin);
 
   // SPI mode 1 master at f_PCLK / 2^(br+1) (the device takes up to 10 MHz), CS high.
   void start(std::uint32_t spi_br);
@@ -74,8 +74,8 @@ class As5047p final : public jtf::hal::Encoder {
   enum class Answer : std::uint8_t { kNothing, kAngle, kErrfl };
   void decode(std::uint16_t frame, Answer answer);
 
-  regs::Spi& spi_;
-  regs::Gpio& cs_port_;
+  registers::Spi& spi_;
+  registers::Gpio& cs_port_;
   unsigned cs_pin_;
 
   std::atomic<bool> in_flight_{false};

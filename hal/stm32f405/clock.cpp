@@ -2,7 +2,7 @@
 
 namespace jtf::hal::stm32f405 {
 
-using namespace regs;
+using namespace registers;
 
 ClockStartup::ClockStartup(Rcc& rcc, volatile std::uint32_t& flash_acr, ClockPolls polls)
     : rcc_(rcc), flash_acr_(flash_acr), polls_(polls) {}

@@ -67,16 +67,16 @@ static_assert(kPllClocks.pll48_Hz == 48'000'000);
 // The register values for a configuration (PLLCFGR with the HSE as source; CFGR's HPRE, PPRE1
 // and PPRE2 fields). Only the divisors kPll168MHz uses need encoding: ahb 1, apb 1/2/4.
 constexpr std::uint32_t pllcfgr_value(const PllConfig& c) {
-  return (c.m << regs::kPllcfgrPllmShift) | (c.n << regs::kPllcfgrPllnShift) |
-         ((c.p / 2 - 1) << regs::kPllcfgrPllpShift) | (c.q << regs::kPllcfgrPllqShift) |
-         regs::kPllcfgrPllSrcHse;
+  return (c.m << registers::kPllcfgrPllmShift) | (c.n << registers::kPllcfgrPllnShift) |
+         ((c.p / 2 - 1) << registers::kPllcfgrPllpShift) | (c.q << registers::kPllcfgrPllqShift) |
+         registers::kPllcfgrPllSrcHse;
 }
 constexpr std::uint32_t apb_prescaler_bits(std::uint32_t div) {
   return div == 1 ? 0u : div == 2 ? 0b100u : div == 4 ? 0b101u : div == 8 ? 0b110u : 0b111u;
 }
 constexpr std::uint32_t cfgr_prescalers(const PllConfig& c) {
-  return (apb_prescaler_bits(c.apb1_div) << regs::kCfgrPpre1Shift) |
-         (apb_prescaler_bits(c.apb2_div) << regs::kCfgrPpre2Shift);
+  return (apb_prescaler_bits(c.apb1_div) << registers::kCfgrPpre1Shift) |
+         (apb_prescaler_bits(c.apb2_div) << registers::kCfgrPpre2Shift);
 }
 static_assert(kPll168MHz.ahb_div == 1, "cfgr_prescalers encodes HPRE /1 only");
 
@@ -107,7 +107,7 @@ struct ClockResult {
 // clock_start() below runs it to the end. Expects the reset state: SYSCLK on HSI, PLL off.
 class ClockStartup {
  public:
-  ClockStartup(regs::Rcc& rcc, volatile std::uint32_t& flash_acr, ClockPolls polls = {});
+  ClockStartup(registers::Rcc& rcc, volatile std::uint32_t& flash_acr, ClockPolls polls = {});
   // One step or one poll of a ready bit. True once finished (then result() holds).
   bool poll();
   ClockResult result() const {
@@ -128,7 +128,7 @@ class ClockStartup {
   bool waited_too_long(std::uint32_t limit, ClockStatus timeout);
   void finish(ClockStatus status);
 
-  regs::Rcc& rcc_;
+  registers::Rcc& rcc_;
   volatile std::uint32_t& flash_acr_;
   ClockPolls polls_;
   Step step_ = Step::kStartHse;
@@ -137,7 +137,8 @@ class ClockStartup {
 };
 
 // The whole start-up, bounded by max_polls(). flash_acr: FLASH_ACR (kFlashAcrAddress).
-ClockResult clock_start(regs::Rcc& rcc, volatile std::uint32_t& flash_acr, ClockPolls polls = {});
+ClockResult clock_start(registers::Rcc& rcc, volatile std::uint32_t& flash_acr,
+                        ClockPolls polls = {});
 
 // FLASH_ACR (RM0090 section 3.9.1): only what the clock start-up writes.
 inline constexpr std::uintptr_t kFlashAcrAddress = 0x4002'3C00;
@@ -151,6 +152,6 @@ inline constexpr std::uint32_t kFlashAcrDcen = 1u << 10;
 struct PeripheralClocks {
   std::uint32_t ahb1 = 0, apb1 = 0, apb2 = 0;
 };
-void enable_peripheral_clocks(regs::Rcc& rcc, PeripheralClocks enable);
+void enable_peripheral_clocks(registers::Rcc& rcc, PeripheralClocks enable);
 
 }  // namespace jtf::hal::stm32f405

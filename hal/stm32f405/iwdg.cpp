@@ -2,7 +2,7 @@
 
 namespace jtf::hal::stm32f405 {
 
-using namespace regs;
+using namespace registers;
 
 IwdgStatus IndependentWatchdog::start(std::uint32_t timeout_us, std::uint32_t lsi_Hz,
                                       std::uint32_t polls) {

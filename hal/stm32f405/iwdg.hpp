@@ -16,7 +16,7 @@
 
 namespace jtf::hal::stm32f405 {
 
-inline constexpr std::uint32_t kLsiNominal_Hz = 32'000;
+inline constexpr std::uint32_t kLsiNominalHz = 32'000;
 
 struct IwdgSetting {
   bool ok;                   // false: the timeout is below one count or above the longest
@@ -24,14 +24,13 @@ struct IwdgSetting {
   std::uint32_t timeout_us;  // what they give at the LSI frequency asked for
 };
 
-constexpr IwdgSetting iwdg_setting(std::uint32_t timeout_us,
-                                   std::uint32_t lsi_Hz = kLsiNominal_Hz) {
+constexpr IwdgSetting iwdg_setting(std::uint32_t timeout_us, std::uint32_t lsi_Hz = kLsiNominalHz) {
   const std::uint64_t lsi_periods_x1e6 = std::uint64_t{timeout_us} * lsi_Hz;
-  for (std::uint32_t pr = 0; pr <= regs::kIwdgPrMax; ++pr) {
+  for (std::uint32_t pr = 0; pr <= registers::kIwdgPrMax; ++pr) {
     const std::uint64_t per_count = std::uint64_t{4u << pr} * 1'000'000u;  // x1e6 LSI periods
     const std::uint64_t counts = (lsi_periods_x1e6 + per_count / 2) / per_count;
     if (counts == 0) return {false, 0, 0, 0};
-    if (counts > regs::kIwdgRlrMax + 1) continue;
+    if (counts > registers::kIwdgRlrMax + 1) continue;
     const std::uint64_t us = (counts * per_count + lsi_Hz / 2) / lsi_Hz;
     return {true, pr, static_cast<std::uint32_t>(counts - 1), static_cast<std::uint32_t>(us)};
   }
@@ -46,18 +45,18 @@ enum class IwdgStatus : std::uint8_t {
 
 class IndependentWatchdog {
  public:
-  explicit IndependentWatchdog(regs::Iwdg& iwdg) : iwdg_(iwdg) {}
+  explicit IndependentWatchdog(registers::Iwdg& iwdg) : iwdg_(iwdg) {}
 
   // Starts the watchdog (and the LSI) and sets the timeout. The prescaler and reload reach the
   // LSI domain within about 5 LSI periods (SR.PVU/RVU); the wait for them is at most `polls`
   // reads of SR (the default is over 10 ms at 168 MHz, far above 5 periods of the slowest LSI).
-  IwdgStatus start(std::uint32_t timeout_us, std::uint32_t lsi_Hz = kLsiNominal_Hz,
+  IwdgStatus start(std::uint32_t timeout_us, std::uint32_t lsi_Hz = kLsiNominalHz,
                    std::uint32_t polls = 100'000);
   // Reloads the counter: only from a tick that completed (see above).
-  void refresh() { iwdg_.KR = regs::kIwdgKeyRefresh; }
+  void refresh() { iwdg_.KR = registers::kIwdgKeyRefresh; }
 
  private:
-  regs::Iwdg& iwdg_;
+  registers::Iwdg& iwdg_;
 };
 
 }  // namespace jtf::hal::stm32f405

@@ -29,7 +29,8 @@ constexpr TickTimerSetting tick_timer_setting(std::uint32_t timer_clock_Hz, std:
                                               std::uint32_t arr_max = 0xFFFF'FFFFu) {
   if (rate_Hz == 0 || timer_clock_Hz % rate_Hz != 0) return {false, 0, 0};
   const std::uint32_t counts = timer_clock_Hz / rate_Hz;  // per tick, before the prescaler
-  for (std::uint32_t divide = 1; divide <= regs::kTimPscMax + 1 && divide <= counts; ++divide) {
+  for (std::uint32_t divide = 1; divide <= registers::kTimPscMax + 1 && divide <= counts;
+       ++divide) {
     if (counts % divide != 0) continue;
     const std::uint32_t period = counts / divide;
     if (period >= 2 && period - 1 <= arr_max) return {true, divide - 1, period - 1};
@@ -39,7 +40,7 @@ constexpr TickTimerSetting tick_timer_setting(std::uint32_t timer_clock_Hz, std:
 
 class TickTimer {
  public:
-  explicit TickTimer(regs::Tim& tim) : tim_(tim) {}
+  explicit TickTimer(registers::Tim& tim) : tim_(tim) {}
 
   // Programs and starts the timer with the update interrupt enabled (the NVIC is the board's).
   // False, and nothing written, when the rate is not exact (tick_timer_setting).
@@ -57,7 +58,7 @@ class TickTimer {
   }
 
  private:
-  regs::Tim& tim_;
+  registers::Tim& tim_;
   std::atomic<bool> running_{false};
   std::atomic<std::uint32_t> ticks_{0};        // on_update() only
   std::atomic<std::uint32_t> late_starts_{0};  // on_update() only

@@ -8,7 +8,7 @@
 namespace jtf::test {
 
 struct GpioModel {
-  hal::stm32f405::regs::Gpio gpio{};
+  hal::stm32f405::registers::Gpio gpio{};
 
   void apply_bsrr() {
     const std::uint32_t b = gpio.BSRR;

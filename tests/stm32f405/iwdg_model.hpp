@@ -8,10 +8,10 @@
 namespace jtf::test {
 
 struct IwdgModel {
-  hal::stm32f405::regs::Iwdg iwdg{};
+  hal::stm32f405::registers::Iwdg iwdg{};
 
   void stuck_update() {
-    using namespace hal::stm32f405::regs;
+    using namespace hal::stm32f405::registers;
     iwdg.SR = kIwdgSrPvu | kIwdgSrRvu;
   }
   // The timeout the registers give at an LSI frequency, in microseconds.

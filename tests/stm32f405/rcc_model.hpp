@@ -10,7 +10,7 @@
 namespace jtf::test {
 
 struct RccModel {
-  hal::stm32f405::regs::Rcc rcc{};
+  hal::stm32f405::registers::Rcc rcc{};
   volatile std::uint32_t flash_acr = 0;
 
   bool hse_starts = true;  // false: no crystal
@@ -24,7 +24,7 @@ struct RccModel {
   std::uint32_t acr_at_switch = 0, cfgr_at_switch = 0, pllcfgr_at_switch = 0;
 
   void settle() {
-    using namespace hal::stm32f405::regs;
+    using namespace hal::stm32f405::registers;
     if (unimplemented) {
       rcc.CR = 0;
       rcc.PLLCFGR = 0;

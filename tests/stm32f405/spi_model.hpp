@@ -16,7 +16,7 @@ namespace jtf::test {
 struct SpiModel {
   using Slave = std::function<std::uint16_t(std::uint16_t mosi, unsigned index_in_frame)>;
 
-  hal::stm32f405::regs::Spi spi{};
+  hal::stm32f405::registers::Spi spi{};
   GpioModel& cs_port;
   unsigned cs_pin;
   Slave slave;
@@ -29,7 +29,7 @@ struct SpiModel {
       : cs_port(port), cs_pin(pin), slave(std::move(device)) {}
 
   void begin() {
-    using namespace hal::stm32f405::regs;
+    using namespace hal::stm32f405::registers;
     const bool cs_high = cs_port.high(cs_pin);
     if (cs_high) cs_low_every_word = false;
     if (cs_was_high && !cs_high) index_in_frame = 0;
@@ -37,7 +37,7 @@ struct SpiModel {
     spi.SR = kSpiSrTxe | kSpiSrBsy;
   }
   void finish() {
-    using namespace hal::stm32f405::regs;
+    using namespace hal::stm32f405::registers;
     const auto word = static_cast<std::uint16_t>(spi.DR);
     mosi.push_back(word);
     spi.DR = slave(word, index_in_frame++);
@@ -48,9 +48,9 @@ struct SpiModel {
     finish();
   }
   // The driver read DR: RXNE clears (a RAM model cannot see the read itself).
-  void read_by_driver() { spi.SR = spi.SR & ~hal::stm32f405::regs::kSpiSrRxne; }
+  void read_by_driver() { spi.SR = spi.SR & ~hal::stm32f405::registers::kSpiSrRxne; }
   bool rxne_interrupt_enabled() const {
-    return (spi.CR2 & hal::stm32f405::regs::kSpiCr2Rxneie) != 0;
+    return (spi.CR2 & hal::stm32f405::registers::kSpiCr2Rxneie) != 0;
   }
   // Track the chip select between frames (its rising edge ends a frame).
   void idle() { cs_was_high = cs_port.high(cs_pin); }

@@ -9,15 +9,15 @@
 namespace jtf::test {
 
 struct TimModel {
-  hal::stm32f405::regs::Tim tim{};
+  hal::stm32f405::registers::Tim tim{};
 
   void update_event() {
     tim.CNT = 0;
-    tim.SR = hal::stm32f405::regs::kTimSrUif;
+    tim.SR = hal::stm32f405::registers::kTimSrUif;
   }
-  bool uif() const { return (tim.SR & hal::stm32f405::regs::kTimSrUif) != 0; }
+  bool uif() const { return (tim.SR & hal::stm32f405::registers::kTimSrUif) != 0; }
   bool interrupt_pending() const {
-    return uif() && (tim.DIER & hal::stm32f405::regs::kTimDierUie) != 0;
+    return uif() && (tim.DIER & hal::stm32f405::registers::kTimDierUie) != 0;
   }
   // The update frequency the registers give.
   double rate_Hz(double timer_clock_Hz) const {

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace jtf::hal::stm32f405::regs {
+namespace jtf::hal::stm32f405::registers {
 
 struct Gpio {
   volatile std::uint32_t MODER;    // 0x00 2 bits per pin: 00 input, 01 output, 10 AF, 11 analog
@@ -31,4 +31,4 @@ inline constexpr std::uint32_t kModerAlternate = 0b10;
 constexpr std::uint32_t bsrr_set(unsigned pin) { return 1u << pin; }
 constexpr std::uint32_t bsrr_reset(unsigned pin) { return 1u << (pin + 16); }
 
-}  // namespace jtf::hal::stm32f405::regs
+}  // namespace jtf::hal::stm32f405::registers

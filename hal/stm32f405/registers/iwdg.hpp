@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace jtf::hal::stm32f405::regs {
+namespace jtf::hal::stm32f405::registers {
 
 struct Iwdg {
   volatile std::uint32_t KR;   // 0x00 key (write-only)
@@ -23,4 +23,4 @@ inline constexpr std::uint32_t kIwdgPrMax = 6;
 inline constexpr std::uint32_t kIwdgSrPvu = 1u << 0;  // prescaler update in progress
 inline constexpr std::uint32_t kIwdgSrRvu = 1u << 1;  // reload update in progress
 
-}  // namespace jtf::hal::stm32f405::regs
+}  // namespace jtf::hal::stm32f405::registers

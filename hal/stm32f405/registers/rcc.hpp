@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace jtf::hal::stm32f405::regs {
+namespace jtf::hal::stm32f405::registers {
 
 struct Rcc {
   volatile std::uint32_t CR;           // 0x00 clock control
@@ -65,7 +65,10 @@ inline constexpr std::uint32_t kApb1enrTim4 = 1u << 2;
 inline constexpr std::uint32_t kApb1enrTim5 = 1u << 3;
 inline constexpr std::uint32_t kApb1enrSpi2 = 1u << 14;
 inline constexpr std::uint32_t kApb1enrSpi3 = 1u << 15;
+inline constexpr std::uint32_t kApb1enrCan1 = 1u << 25;
+inline constexpr std::uint32_t kApb1enrCan2 = 1u << 26;
 // APB2ENR
 inline constexpr std::uint32_t kApb2enrSpi1 = 1u << 12;
+inline constexpr std::uint32_t kApb2enrSyscfg = 1u << 14;
 
-}  // namespace jtf::hal::stm32f405::regs
+}  // namespace jtf::hal::stm32f405::registers

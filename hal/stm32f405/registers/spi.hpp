@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace jtf::hal::stm32f405::regs {
+namespace jtf::hal::stm32f405::registers {
 
 struct Spi {
   volatile std::uint32_t CR1;  // 0x00
@@ -50,4 +50,4 @@ inline void spi_start_mode1_master16(Spi& spi, std::uint32_t br) {
   spi.CR1 = spi_cr1_mode1_master16(br);
 }
 
-}  // namespace jtf::hal::stm32f405::regs
+}  // namespace jtf::hal::stm32f405::registers

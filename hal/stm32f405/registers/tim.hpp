@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace jtf::hal::stm32f405::regs {
+namespace jtf::hal::stm32f405::registers {
 
 struct Tim {
   volatile std::uint32_t CR1;           // 0x00
@@ -37,4 +37,4 @@ inline constexpr std::uint32_t kTimSrUif = 1u << 0;
 inline constexpr std::uint32_t kTimEgrUg = 1u << 0;  // reload PSC and ARR from their preloads
 inline constexpr std::uint32_t kTimPscMax = 0xFFFF;
 
-}  // namespace jtf::hal::stm32f405::regs
+}  // namespace jtf::hal::stm32f405::registers

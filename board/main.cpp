@@ -1,0 +1,186 @@
+// jtf-board.elf: the joint controller's image (board/jtf_f405.hpp). Start-up: the clock tree,
+// the pins, the sensors on SPI, the two bxCANs, the servo core with its node on the robot bus and
+// the CiA 402 master of the drive on the drive bus, the independent watchdog, then the TIM2 tick.
+// Everything runs in interrupts (board/jtf_f405.hpp lists their priorities); the idle loop sleeps.
+//
+// One tick (TIM2 update), in the order of the block diagram:
+//   sensor health -> servo_tick (ADC -> tau_J -> Q -> PID -> limits -> motor command) ->
+//   the drive master (RPDO with the torque) -> the node (frames in, telemetry out) ->
+//   the encoder's next read -> the watchdog, refreshed only by a tick that finished in time.
+// The core's fault table has no bits yet for the board's own detections (an overrun, the ADC's
+// data-ready missing, the encoder's error flag, the drive master's faults: issue 9); until it
+// does, each of them disables the servo, which commands zero torque in that tick.
+#include <cstdint>
+
+#include "board/jtf_f405.hpp"
+#include "board/startup.hpp"
+#include "firmware/can/joint_node.hpp"
+#include "firmware/cia402/cia402_master.hpp"
+#include "firmware/servo.hpp"
+#include "hal/stm32f405/ads131m02.hpp"
+#include "hal/stm32f405/as5047p.hpp"
+#include "hal/stm32f405/bxcan.hpp"
+#include "hal/stm32f405/clock.hpp"
+#include "hal/stm32f405/iwdg.hpp"
+#include "hal/stm32f405/registers/core.hpp"
+#include "hal/stm32f405/registers/exti.hpp"
+#include "hal/stm32f405/registers/gpio.hpp"
+#include "hal/stm32f405/registers/rcc.hpp"
+#include "hal/stm32f405/tick_timer.hpp"
+
+namespace {
+
+namespace reg = jtf::hal::stm32f405::registers;
+namespace hw = jtf::hal::stm32f405;
+using jtf::board::Pin;
+
+template <typename Block>
+Block& at(std::uintptr_t address) {
+  return *reinterpret_cast<Block*>(address);
+}
+reg::Gpio& port(unsigned index) {
+  return at<reg::Gpio>(reg::kGpioABase + index * reg::kGpioPortStride);
+}
+
+enum class PinMode : std::uint32_t { kInput = 0b00, kOutput = 0b01, kAlternate = 0b10 };
+
+void configure(const Pin& p, PinMode mode) {
+  reg::Gpio& g = port(p.port);
+  const unsigned shift = 2 * p.pin;
+  g.MODER = (g.MODER & ~(0b11u << shift)) | (static_cast<std::uint32_t>(mode) << shift);
+  g.OSPEEDR = g.OSPEEDR | (0b10u << shift);  // fast
+  const unsigned af_shift = 4 * (p.pin % 8);
+  g.AFR[p.pin / 8] = (g.AFR[p.pin / 8] & ~(0xFu << af_shift)) | (p.af << af_shift);
+}
+
+void set_priority(int irq, std::uint8_t priority) {
+  auto& nvic = at<reg::Nvic>(reg::kNvicBase);
+  nvic.IPR[irq] = static_cast<std::uint8_t>(priority << (8 - reg::kPriorityBits));
+  nvic.ISER[irq / 32] = 1u << (irq % 32);
+}
+
+hw::BxCanConfig robot_bus_config() {
+  hw::BxCanConfig c;
+  c.bitrate_bps = jtf::board::kRobotBusBps;
+  c.filters[0] = {hw::BxCanFilter::Mode::kMask, false, jtf::board::kNodeId, 0x3F, 0};  // this node
+  c.filters[1] = {hw::BxCanFilter::Mode::kMask, false, 0, 0x3F, 0};  // broadcast (node 0)
+  c.filter_count = 2;
+  return c;
+}
+hw::BxCanConfig drive_bus_config() {
+  hw::BxCanConfig c;
+  c.bitrate_bps = jtf::board::kDriveBusBps;
+  c.first_filter_bank = 14;  // CAN2's banks start at can2_start_bank
+  c.filters[0] = {hw::BxCanFilter::Mode::kMask, false, 0, 0, 0};  // every standard frame
+  c.filter_count = 1;
+  return c;
+}
+
+jtf::ServoConfig servo_config() {
+  jtf::ServoConfig c;  // the chapter's defaults; the parameter store comes with issue 10
+  c.rate_Hz = static_cast<float>(jtf::board::kServoRateHz);
+  c.encoder.counts_per_rev = hw::As5047p::kCountsPerRev;
+  return c;
+}
+
+hw::Ads131m02 adc(at<reg::Spi>(reg::kSpi1Base), port(jtf::board::kAdcCs.port),
+                  jtf::board::kAdcCs.pin);
+hw::As5047p encoder(at<reg::Spi>(reg::kSpi3Base), port(jtf::board::kEncCs.port),
+                    jtf::board::kEncCs.pin);
+hw::BxCan robot_bus(at<reg::Can>(reg::kCan1Base), robot_bus_config());
+hw::BxCan drive_bus(at<reg::Can>(reg::kCan2Base), at<reg::Can>(reg::kCan1Base), drive_bus_config());
+jtf::cia402::Cia402Master drive(drive_bus, [] {
+  jtf::cia402::MasterConfig c;
+  c.node_id = jtf::board::kDriveNodeId;
+  return c;
+}());
+hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));
+hw::IndependentWatchdog watchdog(at<reg::Iwdg>(reg::kIwdgBase));
+jtf::Servo servo;
+jtf::can::JointNode node;
+jtf::hal::ServoHal servo_hal{adc, encoder, drive};
+
+constexpr std::uint32_t kDataReadyMissingTicks = 3;  // the ADC converts at 4 kSPS or faster
+
+}  // namespace
+
+extern "C" void tim2_handler() {
+  const bool started_late = tick_timer.on_update();
+  adc.tick_check();
+  const bool sensor_fault = adc.data_ready_missing(kDataReadyMissingTicks) ||
+                            encoder.status().last_read_bad || drive.faults() != 0;
+  if ((sensor_fault || started_late) && servo.mode != jtf::Mode::kDisabled)
+    jtf::servo_set_mode(servo, jtf::Mode::kDisabled);
+  jtf::servo_tick(servo, servo_hal);
+  drive.tick();
+  jtf::can::joint_node_tick(node, servo, robot_bus);
+  encoder.start_read();
+  const bool finished_late = tick_timer.tick_done();
+  if (!started_late && !finished_late) watchdog.refresh();
+}
+
+extern "C" void exti4_handler() {
+  at<reg::Exti>(reg::kExtiBase).PR = 1u << jtf::board::kAdcDataReady.pin;  // rc_w1
+  adc.on_data_ready();
+}
+extern "C" void spi1_handler() { adc.on_spi_irq(); }
+extern "C" void spi3_handler() { encoder.on_spi_irq(); }
+extern "C" void can1_rx0_handler() { robot_bus.on_rx_interrupt(); }
+extern "C" void can1_rx1_handler() { robot_bus.on_rx_interrupt(); }
+extern "C" void can2_rx0_handler() { drive_bus.on_rx_interrupt(); }
+extern "C" void can2_rx1_handler() { drive_bus.on_rx_interrupt(); }
+
+// A fault exception or an interrupt without a handler: stop commanding (the drive's heartbeat
+// consumer then drops torque, its PDO timeout at the latest) and reset.
+[[noreturn]] void jtf::board::unexpected_interrupt() { jtf::board::halt(1); }
+[[noreturn]] void jtf::board::halt(int) {
+  auto& scb = at<reg::Scb>(reg::kScbBase);
+  scb.AIRCR = reg::kAircrVectKey | reg::kAircrSysResetReq;
+  for (;;) {  // until the reset takes effect
+  }
+}
+
+int jtf::board::image_main() {
+  auto& rcc = at<reg::Rcc>(reg::kRccBase);
+  const hw::ClockResult clock =
+      hw::clock_start(rcc, at<volatile std::uint32_t>(hw::kFlashAcrAddress));
+  hw::enable_peripheral_clocks(
+      rcc, {reg::ahb1enr_gpio(0) | reg::ahb1enr_gpio(1) | reg::ahb1enr_gpio(2),
+            reg::kApb1enrTim2 | reg::kApb1enrSpi3 | reg::kApb1enrCan1 | reg::kApb1enrCan2,
+            reg::kApb2enrSpi1 | reg::kApb2enrSyscfg});
+  using namespace jtf::board;
+  for (const Pin& p : {kCan1Rx, kCan1Tx, kCan2Rx, kCan2Tx, kAdcSck, kAdcMiso, kAdcMosi, kEncSck,
+                       kEncMiso, kEncMosi})
+    configure(p, PinMode::kAlternate);
+  configure(kAdcCs, PinMode::kOutput);
+  configure(kEncCs, PinMode::kOutput);
+  configure(kAdcDataReady, PinMode::kInput);
+  auto& syscfg = at<reg::Syscfg>(reg::kSyscfgBase);
+  auto& exti = at<reg::Exti>(reg::kExtiBase);
+  const unsigned line = kAdcDataReady.pin;
+  syscfg.EXTICR[line / 4] = (syscfg.EXTICR[line / 4] & ~(0xFu << (4 * (line % 4)))) |
+                            (kAdcDataReady.port << (4 * (line % 4)));
+  exti.FTSR = exti.FTSR | (1u << line);  // DRDY falls when a conversion is ready
+  exti.IMR = exti.IMR | (1u << line);
+
+  adc.start(kAdcSpiBr);
+  encoder.start(kEncSpiBr);
+  const bool buses_up =
+      robot_bus.init() == hw::BxCanInitStatus::kOk && drive_bus.init() == hw::BxCanInitStatus::kOk;
+  if (!jtf::servo_init(servo, servo_config()).ok) return 2;
+  if (!jtf::can::joint_node_init(node, kNodeId, servo)) return 2;
+  drive.start();
+
+  set_priority(kIrqExti4, kPrioritySensors);
+  set_priority(kIrqSpi1, kPrioritySensors);
+  set_priority(kIrqSpi3, kPrioritySensors);
+  for (int irq : {kIrqCan1Rx0, kIrqCan1Rx1, kIrqCan2Rx0, kIrqCan2Rx1})
+    set_priority(irq, kPriorityCan);
+  set_priority(kIrqTim2, kPriorityTick);
+  if (watchdog.start(kWatchdogTimeoutUs) != hw::IwdgStatus::kRunning) return 3;
+  // Without a bus the servo still starts (disabled, its node silent); the tick runs at the
+  // configured rate from whatever clock the start-up reached (on HSI when the crystal failed).
+  (void)buses_up;
+  if (!tick_timer.start(clock.clocks.apb1_timer_Hz, kServoRateHz)) return 4;
+  for (;;) asm volatile("wfi");
+}
