@@ -6,11 +6,17 @@
    does not map it). */
 ENTRY(reset_handler)
 
+/* Flash sectors (RM0090 3.3): 0-3 16 KB, 4 64 KB, 5-11 128 KB. Sector 0 holds the vector
+   table (the reset address), sector 1 is spare, sectors 2 and 3 are the parameter store's
+   (hal/stm32f405/param_store.hpp, ParamSectors{2, 3}: erased by a save, so no code may live
+   there), the rest of the image starts at sector 4. */
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
-  SRAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
-  CCM (rw)    : ORIGIN = 0x10000000, LENGTH = 64K
+  VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
+  STORE (r)    : ORIGIN = 0x08008000, LENGTH = 32K
+  FLASH (rx)   : ORIGIN = 0x08010000, LENGTH = 960K
+  SRAM (rwx)   : ORIGIN = 0x20000000, LENGTH = 128K
+  CCM (rw)     : ORIGIN = 0x10000000, LENGTH = 64K
 }
 
 main_stack_size = 16K;
@@ -20,7 +26,7 @@ SECTIONS
   .vectors : ALIGN(4)
   {
     KEEP(*(.vectors))
-  } > FLASH
+  } > VECTORS
 
   .text : ALIGN(4)
   {

@@ -4,6 +4,7 @@
 #     static RAM (.data + .bss, the reserved stack not counted) <= 64 KB
 #   - the vector table at 0x08000000: its first word (the initial stack pointer) inside SRAM
 #     (0x20000000 .. 0x20020000], its second (the reset handler) inside flash with the Thumb bit
+#   - nothing placed in the parameter store's sectors 2 and 3 (0x08008000 .. 0x08010000)
 #   - no heap: no malloc, free, calloc, realloc, _sbrk or operator new in the symbol table
 #   tests/board/check_image.sh IMAGE.elf
 set -euo pipefail
@@ -28,6 +29,14 @@ sp=$((16#$sp)); reset=$((16#$reset))
 ((reset >= 0x08000000 && reset < 0x08100000)) || fail "reset vector $(printf %#x $reset) not in flash"
 ((reset & 1)) || fail "reset vector $(printf %#x $reset) without the Thumb bit"
 echo "check_image: stack top $(printf %#x $sp), reset handler $(printf %#x $reset)"
+
+while read -r name size vma lma; do
+  start=$((16#$lma)) end=$((16#$lma + 16#$size))
+  if ((16#$size > 0 && start < 0x08010000 && end > 0x08008000)); then
+    fail "section $name ($lma + $size) overlaps the parameter store (0x08008000-0x0800FFFF)"
+  fi
+done < <(arm-none-eabi-objdump -h "$elf" | awk '/^ *[0-9]+ /{print $2, $3, $4, $5}')
+echo "check_image: the parameter store's sectors are free"
 
 heap=$(arm-none-eabi-nm -C "$elf" | grep -E ' (malloc|free|calloc|realloc|_sbrk|_sbrk_r|operator new.*)$' || true)
 [[ -z $heap ]] || fail "the heap is linked in: $heap"
