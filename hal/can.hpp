@@ -82,10 +82,25 @@ constexpr const char* to_string(CanStatus status) {
   return "unknown";
 }
 
+// What a controller knows of its bus's health; the joint's node reports it in BUS_STATUS with
+// every heartbeat. A backend that does not count answers known = false (and zeros).
+struct CanErrorCounters {
+  bool known = false;
+  std::uint8_t tec = 0, rec = 0;     // transmit / receive error counters (ISO 11898-1)
+  std::uint8_t last_error_code = 0;  // bxCAN ESR.LEC: 0 none, 1 stuff, 2 form, 3 ack,
+                                     // 4 bit recessive, 5 bit dominant, 6 CRC
+  bool bus_off = false;
+  bool error_passive = false;     // a counter above 127
+  bool error_warning = false;     // a counter at 96 or above
+  std::uint32_t rx_overruns = 0;  // frames the controller lost (a full hardware FIFO)
+  std::uint32_t rx_dropped = 0;   // frames the driver lost (its receive queue full)
+};
+
 class CanBus {
  public:
   virtual CanStatus send(const CanFrame& frame) = 0;
   virtual CanStatus receive(CanFrame& frame) = 0;
+  virtual CanErrorCounters error_counters() const { return {}; }
 
  protected:
   ~CanBus() = default;

@@ -433,12 +433,12 @@ TEST_F(BxCanOpen, AFifoOverrunIsCounted) {
   EXPECT_NE(model.regs().RF0R & reg::kRfFovr, 0u);
   serve_interrupts(model, can);
   EXPECT_EQ(model.regs().RF0R & (reg::kRfFovr | reg::kRfFull | reg::kRfFmpMask), 0u);
-  EXPECT_EQ(can.error_counters().fifo_overruns, 1u);
+  EXPECT_EQ(can.error_counters().rx_overruns, 1u);
   std::vector<std::uint32_t> ids;
   CanFrame f;
   while (can.receive(f) == CanStatus::kOk) ids.push_back(f.id);
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x101, 0x102, 0x104}));
-  EXPECT_EQ(can.error_counters().ring_drops, 0u);
+  EXPECT_EQ(can.error_counters().rx_dropped, 0u);
 }
 
 // The interrupt keeps taking frames while nobody reads: the ring holds kBxCanRxRingFrames, the
@@ -450,8 +450,8 @@ TEST_F(BxCanOpen, RingOverflowIsCounted) {
     serve_interrupts(model, can);
   }
   EXPECT_EQ(can.rx_pending(), kBxCanRxRingFrames);
-  EXPECT_EQ(can.error_counters().ring_drops, extra);
-  EXPECT_EQ(can.error_counters().fifo_overruns, 0u);
+  EXPECT_EQ(can.error_counters().rx_dropped, extra);
+  EXPECT_EQ(can.error_counters().rx_overruns, 0u);
   CanFrame f;
   for (std::uint32_t n = 0; n < kBxCanRxRingFrames; ++n) {
     ASSERT_EQ(can.receive(f), CanStatus::kOk);

@@ -131,6 +131,63 @@ TEST(CanProtocol, TelemetryAndASequencedHeartbeatAtTheirRates) {
   for (std::size_t i = 1; i < sequence.size(); ++i) EXPECT_EQ(sequence[i], sequence[i - 1] + 1);
 }
 
+// A controller that counts (the board's bxCAN): the loopback endpoint with the counters a test
+// sets.
+class CountingBus final : public hal::CanBus {
+ public:
+  explicit CountingBus(hal::CanBus& inner) : inner_(inner) {}
+  hal::CanStatus send(const hal::CanFrame& f) override { return inner_.send(f); }
+  hal::CanStatus receive(hal::CanFrame& f) override { return inner_.receive(f); }
+  hal::CanErrorCounters error_counters() const override { return counters; }
+  hal::CanErrorCounters counters;
+
+ private:
+  hal::CanBus& inner_;
+};
+
+TEST(CanProtocol, BusStatusFollowsEachHeartbeatWithTheControllersCounters) {
+  Rig rig;
+  rig.drain();
+  CountingBus counting(*rig.joint_port);
+  counting.counters = {true, 130, 7, 3, false, true, true, 70000, 12};
+  for (int i = 0; i < 2000; ++i) {  // 0.2 s: two heartbeats at 10 Hz
+    joint_node_tick(rig.node, rig.joint.servo, counting);
+    rig.joint.tick();
+  }
+  hal::CanFrame f;
+  std::vector<Function> order;
+  std::vector<hal::CanFrame> status;
+  while (rig.host->receive(f) == hal::CanStatus::kOk) {
+    const auto fn = static_cast<Function>(function_of(f.id));
+    if (fn == Function::kHeartbeat || fn == Function::kBusStatus) order.push_back(fn);
+    if (fn == Function::kBusStatus) status.push_back(f);
+  }
+  ASSERT_EQ(order.size(), 4u);
+  for (std::size_t i = 0; i < order.size(); i += 2) {
+    EXPECT_EQ(order[i], Function::kHeartbeat);
+    EXPECT_EQ(order[i + 1], Function::kBusStatus);
+  }
+  const hal::CanFrame& s = status.back();
+  EXPECT_EQ(s.dlc, 8);
+  EXPECT_EQ(s.data[0], 130);  // TEC
+  EXPECT_EQ(s.data[1], 7);    // REC
+  EXPECT_EQ(s.data[2], static_cast<std::uint8_t>(BusFlag::kCountersKnown) |
+                           static_cast<std::uint8_t>(BusFlag::kErrorWarning) |
+                           static_cast<std::uint8_t>(BusFlag::kErrorPassive));
+  EXPECT_EQ(s.data[3], 3);                         // last error code: ack
+  EXPECT_EQ(s.data[4] | (s.data[5] << 8), 65535);  // 70000 overruns saturate
+  EXPECT_EQ(s.data[6] | (s.data[7] << 8), 12);
+}
+
+TEST(CanProtocol, BusStatusSaysWhenTheBackendDoesNotCount) {
+  Rig rig;
+  rig.drain();
+  rig.tick(1000);  // one heartbeat
+  const std::vector<hal::CanFrame> status = rig.received(Function::kBusStatus);
+  ASSERT_EQ(status.size(), 1u);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(status[0].data[i], 0) << i;  // loopback: unknown, zeros
+}
+
 // Each bad frame: an ERROR frame with its reason and a rising counter; setpoint and mode kept.
 TEST(CanProtocol, BadFramesAreRejectedAndChangeNothing) {
   Rig rig;

@@ -159,6 +159,32 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
   ++node.frames_accepted;
 }
 
+namespace {
+
+// BUS_STATUS: the robot bus controller's error counters (hal::CanErrorCounters).
+void send_bus_status(JointNode& node, hal::CanBus& bus) {
+  const hal::CanErrorCounters c = bus.error_counters();
+  const FrameSpec& spec = frame_spec(Function::kBusStatus);
+  hal::CanFrame out = frame_for(Function::kBusStatus, node.node_id);
+  std::uint8_t flags = 0;
+  if (c.known) flags |= static_cast<std::uint8_t>(BusFlag::kCountersKnown);
+  if (c.error_warning) flags |= static_cast<std::uint8_t>(BusFlag::kErrorWarning);
+  if (c.error_passive) flags |= static_cast<std::uint8_t>(BusFlag::kErrorPassive);
+  if (c.bus_off) flags |= static_cast<std::uint8_t>(BusFlag::kBusOff);
+  const auto saturated = [](std::uint32_t v) {
+    return static_cast<float>(v < 65535u ? v : 65535u);
+  };
+  encode_field(spec.fields[0], c.tec, out.data);
+  encode_field(spec.fields[1], c.rec, out.data);
+  encode_field(spec.fields[2], flags, out.data);
+  encode_field(spec.fields[3], c.last_error_code, out.data);
+  encode_field(spec.fields[4], saturated(c.rx_overruns), out.data);
+  encode_field(spec.fields[5], saturated(c.rx_dropped), out.data);
+  send(node, bus, out);
+}
+
+}  // namespace
+
 void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
   hal::CanFrame frame;
   for (int i = 0; i < kMaxFramesPerTick && bus.receive(frame) == hal::CanStatus::kOk; ++i)
@@ -201,6 +227,7 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
     encode_field(hb.fields[3], servo.faults, out.data);
     encode_field(hb.fields[4], node.heartbeat_sequence++, out.data);
     send(node, bus, out);
+    send_bus_status(node, bus);
   }
 }
 

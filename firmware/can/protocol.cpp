@@ -71,6 +71,7 @@ const char* to_string(JtfCommand c) { return name_in(kJtfCommandNames, c); }
 const char* to_string(ParamStatus s) { return name_in(kParamStatusNames, s); }
 const char* to_string(ErrorReason r) { return name_in(kErrorReasonNames, r); }
 const char* to_string(StatusFlag f) { return name_in(kStatusFlagNames, f); }
+const char* to_string(BusFlag f) { return name_in(kBusFlagNames, f); }
 
 std::uint32_t raw_u32(const std::uint8_t* data, int offset) {
   return load<std::uint32_t>(data + offset);

@@ -26,6 +26,7 @@ enum class Function : std::uint8_t {
   kTelemetryState = 0x13,   // tau_S (raw), mode, fault bits
   kHeartbeat = 0x14,
   kError = 0x15,
+  kBusStatus = 0x16,  // the robot bus's error counters, after each heartbeat
 };
 
 // SET_MODE's command.
@@ -63,6 +64,14 @@ enum class StatusFlag : std::uint8_t {
   kEnabled = 1u << 0,
   kJtfOn = 1u << 1,
   kSensorZeroed = 1u << 2,
+};
+
+// The flags byte of BUS_STATUS (hal::CanErrorCounters).
+enum class BusFlag : std::uint8_t {
+  kCountersKnown = 1u << 0,  // the controller counts (bxCAN); else the counters read 0
+  kErrorWarning = 1u << 1,
+  kErrorPassive = 1u << 2,
+  kBusOff = 1u << 3,
 };
 
 enum class FieldType : std::uint8_t { kU8, kU16, kI16, kU32, kF32 };
@@ -130,6 +139,12 @@ inline constexpr ValueName kStatusFlagNames[] = {
   named(StatusFlag::kEnabled, "enabled"),
   named(StatusFlag::kJtfOn, "JTF on"),
   named(StatusFlag::kSensorZeroed, "torque sensor zeroed"),
+};
+inline constexpr ValueName kBusFlagNames[] = {
+  named(BusFlag::kCountersKnown, "counters known"),
+  named(BusFlag::kErrorWarning, "error warning"),
+  named(BusFlag::kErrorPassive, "error passive"),
+  named(BusFlag::kBusOff, "bus-off"),
 };
 // The servo's Mode (firmware/servo.hpp) on the wire.
 inline constexpr ValueName kModeNames[] = {
@@ -221,6 +236,15 @@ inline constexpr FrameSpec kFrames[] = {
     {"fault_bits", 4, FieldType::kU16, 1, "", 0, 65535, kFaultBitsValues},
     {"sequence", 6, FieldType::kU16, 1, "", 0, 65535, kNumber}},
    "state with a sequence counter that increments by one per heartbeat"},
+  {Function::kBusStatus, "BUS_STATUS", false, 8, 6,
+   {{"tec", 0, FieldType::kU8, 1, "", 0, 255, kNumber},
+    {"rec", 1, FieldType::kU8, 1, "", 0, 255, kNumber},
+    {"flags", 2, FieldType::kU8, 1, "", 0, 255, bits(kBusFlagNames)},
+    {"last_error", 3, FieldType::kU8, 1, "", 0, 7, kNumber},
+    {"rx_overruns", 4, FieldType::kU16, 1, "", 0, 65535, kNumber},
+    {"rx_dropped", 6, FieldType::kU16, 1, "", 0, 65535, kNumber}},
+   "the robot bus's error counters (TEC, REC, bxCAN's last error code, lost frames, saturating "
+   "at 65535), sent after each heartbeat"},
   {Function::kError, "ERROR", false, 4, 3,
    {{"reason", 0, FieldType::kU8, 1, "", 0, 255, enumerated(kErrorReasonNames)},
     {"function", 1, FieldType::kU8, 1, "", 0, 255, kNumber},
@@ -256,6 +280,7 @@ const char* to_string(JtfCommand c);
 const char* to_string(ParamStatus s);
 const char* to_string(ErrorReason r);
 const char* to_string(StatusFlag f);
+const char* to_string(BusFlag f);
 
 // Field access by the table (little endian). decode_field returns the physical value
 // (raw * scale; for kU32 exact only below 2^24 -- compare 32-bit values with raw_u32).

@@ -215,17 +215,18 @@ void BxCan::on_rx_interrupt() {
   drain_one(1);
 }
 
-BxCanErrorCounters BxCan::error_counters() const {
+CanErrorCounters BxCan::error_counters() const {
   const std::uint32_t esr = can_.ESR;
-  BxCanErrorCounters c;
+  CanErrorCounters c;
+  c.known = true;
   c.tec = static_cast<std::uint8_t>(esr >> kEsrTecShift);
   c.rec = static_cast<std::uint8_t>(esr >> kEsrRecShift);
   c.last_error_code = static_cast<std::uint8_t>((esr & kEsrLecMask) >> kEsrLecShift);
   c.bus_off = (esr & kEsrBoff) != 0;
   c.error_passive = (esr & kEsrEpvf) != 0;
   c.error_warning = (esr & kEsrEwgf) != 0;
-  c.fifo_overruns = fifo_overruns_.load(std::memory_order_relaxed);
-  c.ring_drops = ring_drops_.load(std::memory_order_relaxed);
+  c.rx_overruns = fifo_overruns_.load(std::memory_order_relaxed);
+  c.rx_dropped = ring_drops_.load(std::memory_order_relaxed);
   return c;
 }
 

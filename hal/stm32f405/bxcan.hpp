@@ -119,18 +119,6 @@ struct BxCanBitTiming {
 // SJW is out of range.
 bool compute_bit_timing(const BxCanConfig& config, BxCanBitTiming& timing);
 
-struct BxCanErrorCounters {
-  std::uint8_t tec = 0;              // transmit error counter (ESR.TEC)
-  std::uint8_t rec = 0;              // receive error counter (ESR.REC)
-  std::uint8_t last_error_code = 0;  // ESR.LEC: 0 none, 1 stuff, 2 form, 3 ack, 4 bit recessive,
-                                     // 5 bit dominant, 6 CRC, 7 set by software
-  bool bus_off = false;
-  bool error_passive = false;
-  bool error_warning = false;
-  std::uint32_t fifo_overruns = 0;  // frames the hardware FIFOs lost (FOVR seen)
-  std::uint32_t ring_drops = 0;     // frames lost because the ring was full
-};
-
 class BxCan final : public CanBus {
  public:
   // CAN1: its block holds the filter banks.
@@ -153,7 +141,7 @@ class BxCan final : public CanBus {
   // ring (or counts it dropped when the ring is full) and counts FIFO overruns.
   void on_rx_interrupt();
 
-  BxCanErrorCounters error_counters() const;
+  CanErrorCounters error_counters() const override;
   std::size_t rx_pending() const;
 
  private:
