@@ -7,9 +7,10 @@
 //   sensor health -> servo_tick (ADC -> tau_J -> Q -> PID -> limits -> motor command) ->
 //   the drive master (RPDO with the torque) -> the node (frames in, telemetry out) ->
 //   the encoder's next read -> the watchdog, refreshed only by a tick that finished in time.
-// The core's fault table has no bits yet for the board's own detections (an overrun, the ADC's
-// data-ready missing, the encoder's error flag, the drive master's faults: issue 9); until it
-// does, each of them disables the servo, which commands zero torque in that tick.
+// The board's own detections (an overrun, the ADC's data-ready missing, the encoder's parity or
+// error flag) latch as faults through servo_report_faults() before the tick, which then commands
+// the safe reaction. The drive master's faults have no bit in the core's table yet (issue 9):
+// they disable the servo, which commands zero torque in that tick.
 #include <cstdint>
 
 #include "board/jtf_f405.hpp"
@@ -17,6 +18,7 @@
 #include "firmware/can/joint_node.hpp"
 #include "firmware/cia402/cia402_master.hpp"
 #include "firmware/servo.hpp"
+#include "firmware/supervisor.hpp"
 #include "hal/stm32f405/ads131m02.hpp"
 #include "hal/stm32f405/as5047p.hpp"
 #include "hal/stm32f405/bxcan.hpp"
@@ -101,22 +103,26 @@ jtf::can::JointNode node;
 jtf::hal::ServoHal servo_hal{adc, encoder, drive};
 
 constexpr std::uint32_t kDataReadyMissingTicks = 3;  // the ADC converts at 4 kSPS or faster
+bool finished_late_last_tick = false;                // reported by the next tick
 
 }  // namespace
 
 extern "C" void tim2_handler() {
   const bool started_late = tick_timer.on_update();
   adc.tick_check();
-  const bool sensor_fault = adc.data_ready_missing(kDataReadyMissingTicks) ||
-                            encoder.status().last_read_bad || drive.faults() != 0;
-  if ((sensor_fault || started_late) && servo.mode != jtf::Mode::kDisabled)
+  jtf::FaultBits reported = 0;
+  if (adc.data_ready_missing(kDataReadyMissingTicks)) reported |= jtf::bit(jtf::Fault::kAdcStale);
+  if (encoder.status().last_read_bad) reported |= jtf::bit(jtf::Fault::kEncoderError);
+  if (started_late || finished_late_last_tick) reported |= jtf::bit(jtf::Fault::kOverrun);
+  jtf::servo_report_faults(servo, reported);
+  if (drive.faults() != 0 && servo.mode != jtf::Mode::kDisabled)
     jtf::servo_set_mode(servo, jtf::Mode::kDisabled);
   jtf::servo_tick(servo, servo_hal);
   drive.tick();
   jtf::can::joint_node_tick(node, servo, robot_bus);
   encoder.start_read();
-  const bool finished_late = tick_timer.tick_done();
-  if (!started_late && !finished_late) watchdog.refresh();
+  finished_late_last_tick = tick_timer.tick_done();
+  if (!started_late && !finished_late_last_tick) watchdog.refresh();
 }
 
 extern "C" void exti4_handler() {

@@ -15,6 +15,10 @@ enum class Fault : std::uint16_t {
   kOverload = 1u << 1,    // |tau_J| above the overload limit
   kTorqueRate = 1u << 2,  // |d tau_J / dt| implausibly high (broken wire, glitch)
   kWatchdog = 1u << 3,    // no setpoint within the watchdog timeout
+  // Detected outside the tick and reported through servo_report_faults() (supervisor.hpp):
+  kEncoderError = 1u << 4,  // the encoder's reading failed its check (parity, error flag)
+  kAdcStale = 1u << 5,      // no new bridge ADC conversion for several ticks (data-ready lost)
+  kOverrun = 1u << 6,       // a tick did not finish before the next one was due
 };
 
 using FaultBits = std::uint16_t;
@@ -28,9 +32,10 @@ struct FaultName {
   const char* name;
 };
 inline constexpr FaultName kFaultNames[] = {
-    {Fault::kNone, "none"},         {Fault::kAdcRail, "adc_rail"},
-    {Fault::kOverload, "overload"}, {Fault::kTorqueRate, "torque_rate"},
-    {Fault::kWatchdog, "watchdog"},
+    {Fault::kNone, "none"},          {Fault::kAdcRail, "adc_rail"},
+    {Fault::kOverload, "overload"},  {Fault::kTorqueRate, "torque_rate"},
+    {Fault::kWatchdog, "watchdog"},  {Fault::kEncoderError, "encoder_error"},
+    {Fault::kAdcStale, "adc_stale"}, {Fault::kOverrun, "overrun"},
 };
 
 // The name of kFaultNames, or "unknown".

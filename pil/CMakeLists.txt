@@ -14,7 +14,7 @@ if(JTF_TARGET STREQUAL "pil")
   # The host twin comes from the host preset's build (tools/run.sh test builds it first).
   set(JTF_PIL_HOST_TWIN ${PROJECT_SOURCE_DIR}/build/host/bin/jtf-pil-host
       CACHE FILEPATH "jtf-pil-host, built by the host preset")
-  foreach(fault none bridge_open setpoint_watchdog)
+  foreach(fault none bridge_open setpoint_watchdog encoder_error adc_data_ready overrun)
     add_test(NAME pil_${fault}
              COMMAND ${PROJECT_SOURCE_DIR}/tests/pil/run_pil.sh
                      ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/jtf-pil.elf ${JTF_PIL_HOST_TWIN} ${fault})

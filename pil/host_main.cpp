@@ -1,7 +1,8 @@
 // jtf-pil-host: the processor-in-the-loop scenario (scenario.hpp) run on the host, from the same
 // sources as the board image. Prints the result line the target prints (without
 // instructions_per_tick) and exits with the scenario's status.
-//   jtf-pil-host [--fault none|bridge_open|setpoint_watchdog] [--fault-tick N]
+//   jtf-pil-host [--fault none|bridge_open|setpoint_watchdog|encoder_error|adc_data_ready|overrun]
+//                [--fault-tick N]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,7 +29,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "jtf-pil-host: the servo refused the scenario's configuration\n");
     return 2;
   }
-  while (!scenario.done()) scenario.tick();
+  while (!scenario.done()) {
+    const bool stalled = config.fault == jtf::pil::InjectedFault::kOverrun &&
+                         scenario.result().ticks == config.fault_tick;
+    scenario.tick();
+    if (stalled) scenario.report_overrun();  // the target's SysTick sees the stall itself
+  }
   char line[160];
   jtf::pil::format_result_line(scenario.result(), line, sizeof line);
   const jtf::pil::ScenarioResult& r = scenario.result();

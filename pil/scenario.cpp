@@ -5,6 +5,7 @@
 
 #include "common/constants.hpp"
 #include "firmware/can/protocol.hpp"
+#include "firmware/supervisor.hpp"
 
 namespace jtf::pil {
 namespace {
@@ -71,13 +72,15 @@ const char* to_string(InjectedFault fault) {
     case InjectedFault::kNone: return "none";
     case InjectedFault::kBridgeOpen: return "bridge_open";
     case InjectedFault::kSetpointWatchdog: return "setpoint_watchdog";
+    case InjectedFault::kEncoderError: return "encoder_error";
+    case InjectedFault::kAdcDataReady: return "adc_data_ready";
+    case InjectedFault::kOverrun: return "overrun";
   }
   return "unknown";
 }
 
 bool parse_fault(const char* name, InjectedFault& fault) {
-  for (InjectedFault f :
-       {InjectedFault::kNone, InjectedFault::kBridgeOpen, InjectedFault::kSetpointWatchdog}) {
+  for (InjectedFault f : kInjectedFaults) {
     if (std::strcmp(name, to_string(f)) == 0) {
       fault = f;
       return true;
@@ -118,10 +121,28 @@ void Scenario::tick() {
   const std::uint32_t t = result_.ticks;
   host_frames(t);
 
-  adc_.counts = plant_.sample_adc();
-  if (config_.fault == InjectedFault::kBridgeOpen && t >= config_.fault_tick)
+  // The devices, as the board's drivers serve them (hal/stm32f405: ads131m02, as5047p).
+  const bool injected = t >= config_.fault_tick;
+  const std::int32_t conversion = plant_.sample_adc();
+  if (injected && config_.fault == InjectedFault::kAdcDataReady) {
+    ++adc_.ticks_without_conversion;  // no data-ready: the last conversion stays
+  } else {
+    adc_.counts = conversion;
+    adc_.ticks_without_conversion = 0;
+  }
+  if (injected && config_.fault == InjectedFault::kBridgeOpen)
     adc_.counts = (std::int32_t{1} << (servo_.config.sensor.adc_bits - 1)) - 1;  // the rail
-  encoder_.counts = plant_.encoder_counts();
+  encoder_.last_read_bad = injected && config_.fault == InjectedFault::kEncoderError;
+  if (!encoder_.last_read_bad) encoder_.counts = plant_.encoder_counts();  // else: kept
+
+  // What the board's drivers and tick timer detect, reported to the supervisor before the tick
+  // (board/main.cpp does the same).
+  FaultBits reported = 0;
+  if (adc_.ticks_without_conversion >= kAdcStaleTicks) reported |= bit(Fault::kAdcStale);
+  if (encoder_.last_read_bad) reported |= bit(Fault::kEncoderError);
+  if (overrun_) reported |= bit(Fault::kOverrun);
+  overrun_ = false;
+  servo_report_faults(servo_, reported);
 
   const std::uint32_t c0 = counter_ != nullptr ? counter_() : 0;
   servo_tick(servo_, hal_);
@@ -156,6 +177,9 @@ void Scenario::tick() {
 
   plant_.set_motor_command(static_cast<double>(motor_.command_Nm));
   plant_.step();
+  if (config_.fault == InjectedFault::kOverrun && t == config_.fault_tick) {
+    for (std::uint32_t i = 0; i < kOverrunLoop; ++i) asm volatile("" ::: "memory");  // stalled
+  }
   ++result_.ticks;
   result_.faults = servo_.faults;
   result_.frames_rejected = node_.frames_rejected;
@@ -167,14 +191,17 @@ int Scenario::exit_code() const {
   const ScenarioResult& r = result_;
   if (config_.fault == InjectedFault::kNone)
     return r.faults == 0 && r.frames_rejected == 0 && r.ticks == config_.ticks ? 0 : 1;
-  // When the fault becomes detectable: at once for the rail; for the watchdog, once the silence
-  // since the last setpoint exceeds the timeout.
+  // When the fault becomes detectable: in the fault tick for the rail and the encoder's flag;
+  // for the watchdog, once the silence since the last setpoint exceeds the timeout; for the ADC,
+  // once kAdcStaleTicks ticks went without a conversion; for an overrun, after the tick.
   std::uint32_t detectable = config_.fault_tick;
   if (config_.fault == InjectedFault::kSetpointWatchdog) {
     const std::uint32_t last =
         config_.fault_tick - 1 - (config_.fault_tick - 1 - kEnableTick) % kSetpointPeriod;
     detectable = last + static_cast<std::uint32_t>(kWatchdogS * kRateHz);
   }
+  if (config_.fault == InjectedFault::kAdcDataReady) detectable += kAdcStaleTicks - 1;
+  if (config_.fault == InjectedFault::kOverrun) detectable += 1;
   if (r.fault_detected_tick == 0 || r.torque_off_tick == 0) return 1;
   return r.torque_off_tick <= detectable + 2 ? 0 : 1;
 }

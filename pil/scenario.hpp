@@ -17,12 +17,18 @@
 
 namespace jtf::pil {
 
-// A fault the run injects at ScenarioConfig::fault_tick (the ones the servo core detects).
+// A fault the run injects at ScenarioConfig::fault_tick: each one the board can detect.
 enum class InjectedFault : std::uint8_t {
   kNone,
   kBridgeOpen,        // the bridge ADC reads its positive rail (an open bridge)
   kSetpointWatchdog,  // the host stops sending setpoints
+  kEncoderError,      // the encoder's readings carry its error flag (position kept)
+  kAdcDataReady,      // the bridge ADC's data-ready stops: no new conversion
+  kOverrun,           // one tick takes longer than the tick period
 };
+inline constexpr InjectedFault kInjectedFaults[] = {
+    InjectedFault::kNone,         InjectedFault::kBridgeOpen,   InjectedFault::kSetpointWatchdog,
+    InjectedFault::kEncoderError, InjectedFault::kAdcDataReady, InjectedFault::kOverrun};
 const char* to_string(InjectedFault fault);
 bool parse_fault(const char* name, InjectedFault& fault);  // "none", "bridge_open", ...
 
@@ -38,6 +44,10 @@ inline constexpr std::uint32_t kSetpointPeriod = 100;  // 081#0000003F00000000 e
 inline constexpr std::uint32_t kDisableTick = 19000;   // 041#00
 inline constexpr float kSetpointRad = 0.5f;
 inline constexpr std::uint32_t kSettleTicks = 5000;  // rms error from enable + 0.5 s to disable
+inline constexpr std::uint32_t kAdcStaleTicks = 3;   // ticks without a new conversion: stale
+// The injected overrun: a busy loop of this many iterations inside the fault tick (on the
+// emulated Cortex-M4 two instructions each: four times the 100,000-instruction tick period).
+inline constexpr std::uint32_t kOverrunLoop = 200000;
 
 struct ScenarioResult {
   std::uint32_t ticks = 0;
@@ -59,6 +69,9 @@ class Scenario {
                     std::uint32_t counter_period = 0);
   bool init();  // false: the servo or node refused the configuration
   void tick();  // frames in, the servo tick, the node, frames out, the plant step
+  // What runs the tick found it overran (the target: SysTick wrapped during the tick; the host
+  // twin: after the tick that injected one): reported to the supervisor before the next tick.
+  void report_overrun() { overrun_ = true; }
   bool done() const { return result_.ticks >= config_.ticks; }
   const ScenarioResult& result() const { return result_; }
   // 0 when the run is what it should be: no fault unless one was injected; an injected fault
@@ -71,12 +84,14 @@ class Scenario {
   const Servo& servo() const { return servo_; }
 
  private:
-  struct Adc final : hal::BridgeAdc {
+  struct Adc final : hal::BridgeAdc {  // the latest conversion, as the board's driver serves it
     std::int32_t counts = 0;
+    std::uint32_t ticks_without_conversion = 0;
     std::int32_t read_counts() override { return counts; }
   };
-  struct Encoder final : hal::Encoder {
+  struct Encoder final : hal::Encoder {  // the latest good position, and the last read's check
     std::int64_t counts = 0;
+    bool last_read_bad = false;
     std::int64_t read_counts() override { return counts; }
   };
   struct Motor final : hal::MotorCommand {
@@ -98,6 +113,7 @@ class Scenario {
   can::JointNode node_;
   WireBus bus_;
   ScenarioResult result_;
+  bool overrun_ = false;
   double error_sum_ = 0.0;
   std::uint32_t error_count_ = 0;
   std::uint64_t servo_counts_ = 0, full_counts_ = 0;

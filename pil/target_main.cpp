@@ -87,7 +87,10 @@ extern "C" void systick_handler() {
   // the tick finished (an overrun).
   (void)systick().CTRL;
   scenario->tick();
-  if ((systick().CTRL & kCountFlag) != 0) overruns = overruns + 1;
+  if ((systick().CTRL & kCountFlag) != 0) {
+    overruns = overruns + 1;
+    scenario->report_overrun();
+  }
   if (scenario->done()) finished = true;
 }
 
@@ -114,5 +117,7 @@ int jtf::board::image_main() {
   while (!finished) asm volatile("nop");
   systick().CTRL = 0;
   print_result();
-  return scenario->exit_code() != 0 ? 1 : (overruns != 0 ? 4 : 0);
+  // An overrun the scenario did not inject is a failure of the run (the scenario's exit code
+  // already fails a fault it did not expect).
+  return scenario->exit_code();
 }

@@ -57,7 +57,12 @@ ScenarioResult run(InjectedFault fault, int& exit_code) {
   delete scenario;
   scenario = new Scenario(config);
   EXPECT_TRUE(scenario->init());
-  while (!scenario->done()) scenario->tick();
+  while (!scenario->done()) {
+    const bool stalled =
+        fault == InjectedFault::kOverrun && scenario->result().ticks == config.fault_tick;
+    scenario->tick();
+    if (stalled) scenario->report_overrun();  // as jtf-pil-host does (the target measures it)
+  }
   exit_code = scenario->exit_code();
   return scenario->result();
 }
@@ -75,12 +80,14 @@ TEST(PilScenario, TracksTheReadmeSetpointWithoutAFault) {
 }
 
 TEST(PilScenario, InjectedFaultsEndInTorqueOffWithinTwoTicks) {
-  for (InjectedFault fault : {InjectedFault::kBridgeOpen, InjectedFault::kSetpointWatchdog}) {
+  for (InjectedFault fault : kInjectedFaults) {
+    if (fault == InjectedFault::kNone) continue;
     int exit_code = -1;
     const ScenarioResult r = run(fault, exit_code);
     EXPECT_EQ(exit_code, 0) << to_string(fault);
     EXPECT_NE(r.fault_detected_tick, 0u) << to_string(fault);
     EXPECT_LE(r.torque_off_tick, r.fault_detected_tick + 2) << to_string(fault);
+    EXPECT_GE(r.fault_detected_tick, 10000u) << to_string(fault);  // not before the injection
   }
 }
 
