@@ -16,7 +16,7 @@ SimJoint::SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig&
 }
 
 void SimJoint::tick() {
-  servo_tick(servo, hal);
+  servo_tick(servo, bridge_adc, encoder, motor);  // the final devices: direct, inlined calls
   plant.advance(1.0 / static_cast<double>(servo.config.rate_Hz));
 }
 

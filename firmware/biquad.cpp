@@ -226,18 +226,6 @@ bool biquad_is_stable(const Biquad& q) {
   return A2 > 0.0 && A1 > A2 && 2.0 * A1 - 4.0 < A2;
 }
 
-float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x) {
-  float signal = x;
-  for (int i = 0; i < clamped_count(filter.count); ++i) {  // delta form, transposed
-    const Biquad& q = filter.section[i];
-    const float y = q.b0 * signal + state.s1[i];
-    state.s1[i] += q.B1 * signal - q.A1 * y + state.s2[i];  // uses s2 before its update
-    state.s2[i] += q.B2 * signal - q.A2 * y;
-    signal = y;
-  }
-  return filter.gain * signal;  // gain at the output
-}
-
 void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, float x) {
   double input = d(x);  // the sections see x itself: the gain is applied at the output
   for (int i = 0; i < clamped_count(filter.count); ++i) {  // fixed point for a constant input

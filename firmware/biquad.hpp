@@ -13,6 +13,7 @@
 // when a configuration is loaded (never in the tick); it factors the polynomials in double.
 #pragma once
 
+#include <algorithm>
 #include <complex>
 #include <cstdint>
 
@@ -59,8 +60,20 @@ struct BiquadState {
   float s2[kMaxBiquads] = {};
 };
 
-// One sample through the cascade. Bounded: at most kMaxBiquads sections.
-float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x);
+// One sample through the cascade. Bounded: at most kMaxBiquads sections. Inline: a step of
+// the servo tick (servo_tick.cpp).
+inline float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state, float x) {
+  float signal = x;
+  const int count = std::clamp(filter.count, 0, kMaxBiquads);
+  for (int i = 0; i < count; ++i) {  // delta form, transposed
+    const Biquad& q = filter.section[i];
+    const float y = q.b0 * signal + state.s1[i];
+    state.s1[i] += q.B1 * signal - q.A1 * y + state.s2[i];  // uses s2 before its update
+    state.s2[i] += q.B2 * signal - q.A2 * y;
+    signal = y;
+  }
+  return filter.gain * signal;  // gain at the output
+}
 
 // Sets the state to the steady state reached for a constant input x (no transient when the
 // filter is switched in on a signal that is already at x).

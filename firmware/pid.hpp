@@ -3,6 +3,8 @@
 // setpoint; omega_d is the velocity feedforward and tau_ff the torque feedforward. This is the
 // u of eq. 26 (in eq. 10 the position/velocity gains G_P, G_D play the same role).
 #pragma once
+#include <algorithm>
+
 #include "firmware/config.hpp"
 
 namespace jtf {
@@ -19,8 +21,33 @@ struct PidInput {
   float omega_rad_s;
 };
 
-// One step at period dt_s; returns the limited output u.
-float pid_step(const PidConfig& config, float dt_s, PidState& state, const PidInput& in);
+// kp e + kd (omega_d - omega) + tau_ff: the terms without the integral.
+inline float pid_proportional_derivative(const PidConfig& c, const PidInput& in) {
+  return c.kp * (in.theta_ref_rad - in.theta_rad) + c.kd * (in.omega_ref_rad_s - in.omega_rad_s) +
+         in.tau_ff_Nm;
+}
+
+// One step at period dt_s; returns the limited output u. Inline: a step of the servo tick
+// (servo_tick.cpp).
+inline float pid_step(const PidConfig& c, float dt_s, PidState& state, const PidInput& in) {
+  const float error_rad = in.theta_ref_rad - in.theta_rad;
+  const float unlimited = pid_proportional_derivative(c, in) + state.integral_Nm;
+  const float u = std::clamp(unlimited, -c.output_limit_Nm, c.output_limit_Nm);
+
+  float integral_rate = c.ki * error_rad;  // N·m/s
+  if (c.anti_windup == AntiWindup::kClamp) {
+    // Conditional integration: stop integrating in the direction that deepens saturation.
+    const bool pushing_up = unlimited > c.output_limit_Nm && integral_rate > 0.0f;
+    const bool pushing_down = unlimited < -c.output_limit_Nm && integral_rate < 0.0f;
+    if (pushing_up || pushing_down) integral_rate = 0.0f;
+  } else {
+    // Back-calculation: bleed the integral by the saturation excess.
+    integral_rate += c.back_calculation_gain_per_s * (u - unlimited);
+  }
+  state.integral_Nm = std::clamp(state.integral_Nm + integral_rate * dt_s, -c.integrator_limit_Nm,
+                                 c.integrator_limit_Nm);
+  return u;
+}
 
 // Bumpless transfer: sets the integral so that pid_step() with `in` returns u_previous
 // (within the integrator limit).

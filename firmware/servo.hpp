@@ -34,9 +34,21 @@ struct PositionSetpoint {
 inline constexpr float kMaxSetpointAngleRad = 1.0e4f;
 inline constexpr float kMaxSetpointVelocityRadS = 1.0e3f;
 
+// The tick's constants that depend on the configuration alone, computed when it is put in
+// force (servo_init, servo_configure) by the expressions the tick would evaluate: the same
+// bits, without the divisions in every tick. dt_s is Servo::dt_s, 1 / rate_Hz.
+struct TickConstants {
+  float rad_per_count = 0.0f;      // kTwoPiF / counts_per_rev
+  float velocity_blend = 0.0f;     // dt_s / (velocity_filter_s + dt_s): the filter's gain
+  float slew_step_Nm = 0.0f;       // slew_limit_Nm_per_s * dt_s: the slew limit per tick
+  TorqueSensorScale sensor_scale;  // torque_sensor_scale(config.sensor)
+};
+TickConstants tick_constants(const ServoConfig& config);
+
 struct Servo {
   ServoConfig config;
-  BiquadCascade q_filter;  // Q(z), designed from config.q_filter at config.rate_Hz
+  BiquadCascade q_filter;   // Q(z), designed from config.q_filter at config.rate_Hz
+  TickConstants constants;  // tick_constants(config)
   float dt_s = 1.0e-4f;
 
   // Measurements of the latest tick.
@@ -71,8 +83,23 @@ ConfigStatus servo_init(Servo& servo, const ServoConfig& config);
 // rate_Hz or the sensor's ADC settings requires the servo to be disabled.
 ConfigStatus servo_configure(Servo& servo, const ServoConfig& config);
 
-// One tick at config.rate_Hz (servo_tick.cpp).
-void servo_tick(Servo& servo, hal::ServoHal& hal);
+// One tick at config.rate_Hz on the devices' latest readings (servo_tick.cpp): updates the
+// servo and returns the motor command tau_Md (also left in servo.tau_motor_cmd_Nm).
+float servo_tick_on(Servo& servo, std::int32_t adc_counts, std::int64_t encoder_counts);
+
+// One tick at config.rate_Hz: reads the bridge ADC and the encoder, runs servo_tick_on() and
+// commands the motor. Devices of any type with the HAL's read_counts() and command_torque()
+// (hal/): called through the interfaces for a hal::ServoHal, directly (and inlined) for a
+// backend's final device classes.
+template <class Adc, class Encoder, class Motor>
+void servo_tick(Servo& servo, Adc& bridge_adc, Encoder& encoder, Motor& motor) {
+  const std::int32_t adc_counts = bridge_adc.read_counts();
+  const std::int64_t encoder_counts = encoder.read_counts();
+  motor.command_torque(servo_tick_on(servo, adc_counts, encoder_counts));
+}
+inline void servo_tick(Servo& servo, hal::ServoHal& hal) {
+  servo_tick(servo, hal.bridge_adc, hal.encoder, hal.motor);
+}
 
 CommandResult servo_set_mode(Servo& servo, Mode mode);
 CommandResult servo_set_position(Servo& servo, const PositionSetpoint& setpoint);

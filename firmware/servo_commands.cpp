@@ -51,6 +51,7 @@ ConfigStatus servo_init(Servo& s, const ServoConfig& config) {
   s.config = config;
   s.q_filter = q;
   s.dt_s = 1.0f / config.rate_Hz;
+  s.constants = tick_constants(config);
   torque_sensor_start(config.sensor, s.sensor);
   return status;
 }
@@ -71,6 +72,7 @@ ConfigStatus servo_configure(Servo& s, const ServoConfig& config) {
                          config.rate_Hz != s.config.rate_Hz;
   s.config = config;
   s.dt_s = 1.0f / config.rate_Hz;
+  s.constants = tick_constants(config);
   if (q_changed) {
     s.q_filter = q;
     s.q_state = BiquadState{};  // a new Q starts from rest

@@ -28,15 +28,14 @@ std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr) {
 // low-pass (the derivative-on-measurement filter of the PID).
 void update_encoder(Servo& s, std::int64_t counts) {
   const std::int64_t cpr = s.config.encoder.counts_per_rev;
-  const float rad_per_count = kTwoPiF / static_cast<float>(cpr);
+  const float rad_per_count = s.constants.rad_per_count;
   const std::int64_t turns = whole_turns(counts, cpr);
   s.theta_rad = static_cast<float>(turns) * kTwoPiF +
                 static_cast<float>(counts - turns * cpr) * rad_per_count;
   if (s.have_encoder) {
     const float raw_rad_s =
         static_cast<float>(counts - s.encoder_counts) * rad_per_count * s.config.rate_Hz;
-    const float tau_s = s.config.encoder.velocity_filter_s;
-    s.omega_rad_s += (s.dt_s / (tau_s + s.dt_s)) * (raw_rad_s - s.omega_rad_s);
+    s.omega_rad_s += s.constants.velocity_blend * (raw_rad_s - s.omega_rad_s);
   }
   s.encoder_counts = counts;
   s.have_encoder = true;
@@ -44,17 +43,29 @@ void update_encoder(Servo& s, std::int64_t counts) {
 
 }  // namespace
 
-void servo_tick(Servo& s, hal::ServoHal& hal) {
+TickConstants tick_constants(const ServoConfig& config) {
+  const float dt_s = 1.0f / config.rate_Hz;  // Servo::dt_s
+  TickConstants k;
+  k.rad_per_count = kTwoPiF / static_cast<float>(config.encoder.counts_per_rev);
+  k.velocity_blend = dt_s / (config.encoder.velocity_filter_s + dt_s);
+  k.slew_step_Nm = config.limits.slew_limit_Nm_per_s * dt_s;
+  k.sensor_scale = torque_sensor_scale(config.sensor);
+  return k;
+}
+
+float servo_tick_on(Servo& s, std::int32_t adc_counts, std::int64_t encoder_counts) {
   const ServoConfig& c = s.config;
   ++s.ticks;
 
   // 1-3. Bridge ADC -> tau_S -> tau_J = alpha tau_S + beta (eq. 12), with the sensor faults.
   FaultBits new_faults =
-      torque_sensor_update(c.sensor, c.rate_Hz, s.sensor, hal.bridge_adc.read_counts());
+      torque_sensor_update(c.sensor, s.constants.sensor_scale, c.rate_Hz, s.sensor, adc_counts);
   const float tau_joint_Nm = s.sensor.tau_joint_Nm;
 
-  // Rotor position and velocity.
-  update_encoder(s, hal.encoder.read_counts());
+  // Rotor position and velocity. (The tick reads its measurements into locals: the stores to
+  // the servo's fields below would otherwise make the compiler read them back from memory.)
+  update_encoder(s, encoder_counts);
+  const float theta_rad = s.theta_rad, omega_rad_s = s.omega_rad_s;
 
   // Setpoint watchdog.
   if (s.mode != Mode::kDisabled) {
@@ -82,7 +93,7 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
     case Mode::kTorque: s.u_Nm = s.torque_setpoint_Nm; break;
     case Mode::kPosition: {
       const PidInput in{s.position_setpoint.theta_rad, s.position_setpoint.omega_rad_s,
-                        s.position_setpoint.tau_ff_Nm, s.theta_rad, s.omega_rad_s};
+                        s.position_setpoint.tau_ff_Nm, theta_rad, omega_rad_s};
       s.u_Nm = pid_step(c.pid, s.dt_s, s.pid, in);
       break;
     }
@@ -94,7 +105,7 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
   bool bypass_slew = false;
   if (s.faults != 0) {
     if (c.supervisor.safe_reaction == SafeReaction::kDampedHold)
-      tau_Md = -c.supervisor.damped_hold_kd * s.omega_rad_s;
+      tau_Md = -c.supervisor.damped_hold_kd * omega_rad_s;
     else
       bypass_slew = true;  // torque off now, not at the slew rate
   } else if (s.mode == Mode::kDisabled) {
@@ -103,17 +114,23 @@ void servo_tick(Servo& s, hal::ServoHal& hal) {
     tau_Md = q_term_Nm + s.u_Nm;
   }
 
-  // 7. Torque and slew limits.
+  // 7. Torque and slew limits: clamp(clamp(tau_Md, -limit, limit), previous - step,
+  //    previous + step) as one clamp to [lo, hi], the torque limits clamped to the slew
+  //    window: the same value for every tau_Md (clamp is monotone), with one clamp after the
+  //    sum instead of two.
   const float limit = c.limits.torque_limit_Nm;
-  tau_Md = std::clamp(tau_Md, -limit, limit);
+  float lo = -limit, hi = limit;
   if (!bypass_slew) {
-    const float step = c.limits.slew_limit_Nm_per_s * s.dt_s;
-    tau_Md = std::clamp(tau_Md, s.tau_motor_cmd_Nm - step, s.tau_motor_cmd_Nm + step);
+    const float step = s.constants.slew_step_Nm;
+    const float previous = s.tau_motor_cmd_Nm;
+    lo = std::clamp(lo, previous - step, previous + step);
+    hi = std::clamp(hi, previous - step, previous + step);
   }
+  tau_Md = std::clamp(tau_Md, lo, hi);
   s.tau_motor_cmd_Nm = tau_Md;
 
-  // 8. Motor command.
-  hal.motor.command_torque(tau_Md);
+  // 8. The motor command (servo_tick() sends it).
+  return tau_Md;
 }
 
 }  // namespace jtf

@@ -1,7 +1,9 @@
 // firmware/servo_commands: setpoints, modes and limits, on fake devices.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "tests/firmware_fakes.hpp"
@@ -57,6 +59,45 @@ TEST(Limits, TorqueAndSlewLimits) {
   rig.adc.counts = 960;  // tau_J = 20 N·m: 20 + 40 exceeds the 50 N·m limit
   rig.tick(20000);
   EXPECT_FLOAT_EQ(rig.motor.last, 50.0f);
+}
+
+// The tick clamps tau_Md once, to the torque limits clamped to the slew window; that must be
+// the torque limit and then the slew limit, bit for bit, including while the previous command
+// lies outside a torque limit just lowered, and with slew steps below and above the limit.
+TEST(Limits, OneClampIsTheTorqueLimitThenTheSlewLimit) {
+  Rig rig;
+  rig.zero();
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
+  std::uint32_t random = 12345u;
+  const auto next = [&random](float lo, float hi) {
+    random = random * 1664525u + 1013904223u;
+    return lo + (hi - lo) * static_cast<float>(random >> 8) * 0x1p-24f;
+  };
+  int outside_limit = 0;
+  for (int k = 0; k < 20000; ++k) {
+    if (k % 500 == 0) {  // new limits while running (a lower torque limit strands the command)
+      ServoConfig c = rig.servo.config;
+      c.limits.torque_limit_Nm = next(5.0f, 300.0f);
+      c.limits.slew_limit_Nm_per_s = k % 1000 == 0 ? 1.0e7f : next(1.0e3f, 1.0e6f);
+      ASSERT_TRUE(servo_configure(rig.servo, c).ok);
+    }
+    const float torque_limit = rig.servo.config.limits.torque_limit_Nm;
+    ASSERT_EQ(servo_set_torque(rig.servo, next(-torque_limit, torque_limit)), CommandResult::kOk);
+    // tau_J a random walk within the rate limit (20 N·m a tick = 960 counts).
+    rig.adc.counts =
+        std::clamp(rig.adc.counts + static_cast<std::int32_t>(next(-900.0f, 900.0f)), -9000, 9000);
+    const float previous = rig.servo.tau_motor_cmd_Nm;
+    const float limit = rig.servo.config.limits.torque_limit_Nm;
+    const float step = rig.servo.config.limits.slew_limit_Nm_per_s * rig.servo.dt_s;
+    if (std::fabs(previous) > limit) ++outside_limit;
+    rig.tick();
+    const float sum = rig.servo.q_feedforward_Nm + rig.servo.u_Nm;
+    const float expected =
+        std::clamp(std::clamp(sum, -limit, limit), previous - step, previous + step);
+    ASSERT_EQ(rig.motor.last, expected) << "tick " << k;
+  }
+  EXPECT_EQ(rig.servo.faults, 0);
+  EXPECT_GT(outside_limit, 0);
 }
 
 }  // namespace
