@@ -240,6 +240,7 @@ void Plant::refill_noise() {
 
 // The conversion as Bridge::sample_counts computes it, with the exact deviate.
 std::int32_t Plant::sample_adc_exactly(std::size_t noise_index) {
+  ++adc_exact_conversions_;
   const std::size_t n = noise_index / 2;
   const NormalPair g = Rng::box_muller(noise_u_radius_[n], noise_u_angle_[n]);
   anchor_adc(theta_rotor_rad());

@@ -50,6 +50,8 @@ class Plant {
   // encoder_counts() are fast paths (inline, below; see plant.cpp) that return the same counts.
   std::int32_t sample_adc();
   std::int64_t encoder_counts() const;  // rotor encoder, floor-quantised
+  // How many of sample_adc()'s conversions its fast path left to the exact one (tests).
+  std::uint64_t adc_exact_conversions() const { return adc_exact_conversions_; }
 
   // Sets the twist/velocity of the state directly (test rigs: an initial twist, a hammer).
   void set_load_state(double theta_rad, double omega_rad_s);
@@ -92,6 +94,7 @@ class Plant {
   std::array<double, kNoisePairs> noise_u_radius_{}, noise_u_angle_{};
   std::array<double, 2 * kNoisePairs> noise_counts_{};
   std::size_t noise_next_ = 2 * kNoisePairs;
+  std::uint64_t adc_exact_conversions_ = 0;
   struct AdcFastPath {
     double counts_per_V = 0.0;                  // 2^(adc_bits-1) / adc_full_scale_V
     double counts_per_bridge_V = 0.0;           // counts_per_V * inamp_gain

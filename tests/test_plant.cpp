@@ -2,7 +2,9 @@
 // integration, the bridge (eq. 1-2), the ADC, the actuator's DC gain, the disturbance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "common/constants.hpp"
@@ -115,6 +117,44 @@ TEST(Bridge, AdcQuantisesAndClipsAtTheRails) {
   EXPECT_EQ(bridge.sample_counts(f, rng), 32767);
   f(5) = -1000.0;
   EXPECT_EQ(bridge.sample_counts(f, rng), -32768);
+}
+
+// Plant::sample_adc() and encoder_counts() are fast paths (plant.cpp): they must return what
+// the exact conversions give, the sensor wrench through Bridge::sample_counts with the deviates
+// Rng::gaussian() draws from the plant's noise seed, and floor(th_r / (2 pi) cpr). A million
+// samples of the default plant driven forward, then backward through many turns by the motor,
+// with a twist set now and then that rings the sensor mode out to beyond both rails; the fast
+// path's exact branch is taken (about a hundred times here), and so are re-anchoring and
+// the clipping at the rails.
+TEST(Plant, AdcAndEncoderFastPathsGiveTheExactConversions) {
+  const PlantConfig c;
+  Plant plant(c);
+  Rng reference(c.noise_seed);
+  const double half_scale = std::ldexp(1.0, c.sensor.adc_bits - 1);
+  int at_rail = 0;
+  double min_theta = 0.0, max_theta = 0.0;
+  for (int k = 0; k < 1000000; ++k) {
+    if (k % 5000 == 2500) {  // a twist of up to +/- 0.012 rad (2900 N·m, the rails at 2050)
+      const double twist = 0.012 * std::sin(0.37 * k);
+      plant.set_load_state(plant.theta_rotor_rad() - twist, plant.omega_rotor_rad_s());
+    }
+    const std::int32_t expected = plant.bridge().sample_counts(plant.sensor_wrench(), reference);
+    ASSERT_EQ(plant.sample_adc(), expected) << "sample " << k;
+    const double th = plant.theta_rotor_rad();
+    ASSERT_EQ(plant.encoder_counts(),
+              static_cast<std::int64_t>(std::floor(th / (2.0 * jtf::kPi) *
+                                                   static_cast<double>(c.encoder_counts_per_rev))))
+        << "sample " << k;
+    if (expected == -half_scale || expected == half_scale - 1) ++at_rail;
+    min_theta = std::min(min_theta, th);
+    max_theta = std::max(max_theta, th);
+    plant.set_motor_command(k < 10000 ? 300.0 : k < 40000 ? -300.0 : 0.0);
+    plant.advance(1.0e-4);
+  }
+  EXPECT_GT(plant.adc_exact_conversions(), 20u);
+  EXPECT_GT(at_rail, 0);
+  EXPECT_LT(min_theta, -4.0 * jtf::kPi);
+  EXPECT_GT(max_theta, 4.0 * jtf::kPi);
 }
 
 TEST(Plant, ActuatorDcGainIsTheChaptersNinetySixPercent) {
