@@ -5,6 +5,18 @@
 
 #include "common/constants.hpp"
 
+// The step's ZOH update and the noise batch are element-wise vector loops: on x86-64 (GCC)
+// they are also compiled for AVX2 (4 doubles a vector instead of SSE2's 2), and the loader picks
+// the version for the CPU (function multiversioning: target_clones); every other CPU runs the
+// baseline. The same operations on each element in the same order and no FMA (AVX2 does not
+// enable it; -ffp-contract=off), so the same bits. zoh_update<N> is always inlined so that each
+// clone of step() has its own vectorised copy.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define JTF_SIM_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define JTF_SIM_AVX2_CLONES
+#endif
+
 namespace jtf::sim {
 
 Plant::Plant(const PlantConfig& config)
@@ -80,7 +92,8 @@ namespace {
 // general size n, `next` in the plant's storage. Both compute the same products and add them
 // in the same order, so they give the same bits.
 template <int N>
-void zoh_update(const double* ad, const double* bd, const double (&u)[3], double* x) {
+[[gnu::always_inline]] inline void zoh_update(const double* ad, const double* bd,
+                                              const double (&u)[3], double* x) {
   double next[N];
 #pragma GCC unroll 8
   for (int i = 0; i < N; ++i) next[i] = bd[i] * u[0] + bd[N + i] * u[1] + bd[2 * N + i] * u[2];
@@ -108,7 +121,7 @@ void zoh_update(Eigen::Index n, const double* ad, const double* bd, const double
 
 }  // namespace
 
-void Plant::step(double h_s) {
+JTF_SIM_AVX2_CLONES void Plant::step(double h_s) {
   tau_d_ = disturbance_.next(time_s_);
   // Nonlinear torques, held over the sub-step.
   // Coulomb friction smoothed through zero: F_c w / sqrt(w^2 + v_s^2) (slope F_c / v_s at 0).
@@ -220,7 +233,7 @@ void Plant::anchor_adc(double theta_rad) {
 // The noise for the next 2 kNoisePairs conversions: the uniforms in the order Rng::gaussian()
 // draws them, and the estimates of the deviates in counts. One pass per stage, so that the
 // pairs' long but independent chains of operations overlap.
-void Plant::refill_noise() {
+JTF_SIM_AVX2_CLONES void Plant::refill_noise() {
   std::array<double, 2 * kNoisePairs> uniforms;
   noise_rng_.uniforms(uniforms.data(), uniforms.size());
   for (std::size_t i = 0; i < kNoisePairs; ++i) {
