@@ -100,7 +100,6 @@ hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));
 hw::IndependentWatchdog watchdog(at<reg::Iwdg>(reg::kIwdgBase));
 jtf::Servo servo;
 jtf::can::JointNode node;
-jtf::hal::ServoHal servo_hal{adc, encoder, drive};
 
 constexpr std::uint32_t kDataReadyMissingTicks = 3;  // the ADC converts at 4 kSPS or faster
 bool finished_late_last_tick = false;                // reported by the next tick
@@ -117,7 +116,7 @@ extern "C" void tim2_handler() {
   jtf::servo_report_faults(servo, reported);
   if (drive.faults() != 0 && servo.mode != jtf::Mode::kDisabled)
     jtf::servo_set_mode(servo, jtf::Mode::kDisabled);
-  jtf::servo_tick(servo, servo_hal);
+  jtf::servo_tick(servo, adc, encoder, drive);  // the final device classes: direct calls
   drive.tick();
   jtf::can::joint_node_tick(node, servo, robot_bus);
   encoder.start_read();

@@ -145,7 +145,7 @@ void Scenario::tick() {
   servo_report_faults(servo_, reported);
 
   const std::uint32_t c0 = counter_ != nullptr ? counter_() : 0;
-  servo_tick(servo_, hal_);
+  servo_tick(servo_, adc_, encoder_, motor_);  // the final device classes, as on the board
   const std::uint32_t c1 = counter_ != nullptr ? counter_() : 0;
   can::joint_node_tick(node_, servo_, bus_);
   const std::uint32_t c2 = counter_ != nullptr ? counter_() : 0;

@@ -108,7 +108,6 @@ class Scenario {
   Adc adc_;
   Encoder encoder_;
   Motor motor_;
-  hal::ServoHal hal_{adc_, encoder_, motor_};
   Servo servo_;
   can::JointNode node_;
   WireBus bus_;
