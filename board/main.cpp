@@ -7,10 +7,9 @@
 //   sensor health -> servo_tick (ADC -> tau_J -> Q -> PID -> limits -> motor command) ->
 //   the drive master (RPDO with the torque) -> the node (frames in, telemetry out) ->
 //   the encoder's next read -> the watchdog, refreshed only by a tick that finished in time.
-// The board's own detections (an overrun, the ADC's data-ready missing, the encoder's parity or
-// error flag) latch as faults through servo_report_faults() before the tick, which then commands
-// the safe reaction. The drive master's faults have no bit in the core's table yet (issue 9):
-// they disable the servo, which commands zero torque in that tick.
+// The tick sees the ADC's conversion sequence (a lost data-ready), the encoder's parity and error
+// flag and the drive master's status through the HAL; an overrun of the tick timer is reported
+// through servo_report_faults() before the next tick, which then commands the safe reaction.
 #include <cstdint>
 
 #include "board/jtf_f405.hpp"
@@ -101,21 +100,14 @@ hw::IndependentWatchdog watchdog(at<reg::Iwdg>(reg::kIwdgBase));
 jtf::Servo servo;
 jtf::can::JointNode node;
 
-constexpr std::uint32_t kDataReadyMissingTicks = 3;  // the ADC converts at 4 kSPS or faster
-bool finished_late_last_tick = false;                // reported by the next tick
+bool finished_late_last_tick = false;  // reported by the next tick
 
 }  // namespace
 
 extern "C" void tim2_handler() {
   const bool started_late = tick_timer.on_update();
-  adc.tick_check();
-  jtf::FaultBits reported = 0;
-  if (adc.data_ready_missing(kDataReadyMissingTicks)) reported |= jtf::bit(jtf::Fault::kAdcStale);
-  if (encoder.status().last_read_bad) reported |= jtf::bit(jtf::Fault::kEncoderError);
-  if (started_late || finished_late_last_tick) reported |= jtf::bit(jtf::Fault::kOverrun);
-  jtf::servo_report_faults(servo, reported);
-  if (drive.faults() != 0 && servo.mode != jtf::Mode::kDisabled)
-    jtf::servo_set_mode(servo, jtf::Mode::kDisabled);
+  if (started_late || finished_late_last_tick)
+    jtf::servo_report_faults(servo, jtf::bit(jtf::Fault::kOverrun));
   jtf::servo_tick(servo, adc, encoder, drive);  // the final device classes: direct calls
   drive.tick();
   jtf::can::joint_node_tick(node, servo, robot_bus);

@@ -96,6 +96,7 @@ void read_servo(const Section& s, ServoConfig& c) {
     const Section f(s.node("faults"), s.path("faults"));
     f.read("overload_Nm", c.sensor.overload_Nm);
     f.read("max_rate_Nm_per_s", c.sensor.max_rate_Nm_per_s);
+    f.read("max_stale_ticks", c.sensor.max_stale_ticks);
     f.finish();
   }
   s.read("velocity_filter_s", c.encoder.velocity_filter_s);
@@ -117,6 +118,11 @@ void read_servo(const Section& s, ServoConfig& c) {
     const Section l(s.node("limits"), s.path("limits"));
     l.read("torque_limit_Nm", c.limits.torque_limit_Nm);
     l.read("slew_limit_Nm_per_s", c.limits.slew_limit_Nm_per_s);
+    l.read("position_min_rad", c.limits.position_min_rad);
+    l.read("position_max_rad", c.limits.position_max_rad);
+    l.read("position_margin_rad", c.limits.position_margin_rad);
+    l.read("max_velocity_rad_s", c.limits.max_velocity_rad_s);
+    l.read("max_encoder_step_rad", c.limits.max_encoder_step_rad);
     l.finish();
   }
   if (s.has("supervisor")) {
@@ -140,6 +146,7 @@ std::string yaml_key_of_servo_key(const std::string& key) {
       {"sensor.autozero_samples", "servo.calibration.autozero_samples"},
       {"sensor.overload_Nm", "servo.faults.overload_Nm"},
       {"sensor.max_rate_Nm_per_s", "servo.faults.max_rate_Nm_per_s"},
+      {"sensor.max_stale_ticks", "servo.faults.max_stale_ticks"},
       {"encoder.velocity_filter_s", "servo.velocity_filter_s"}};
   for (const auto& pair : kSensorKeys)
     if (key == pair[0]) return pair[1];

@@ -19,6 +19,7 @@ struct TorqueSensorConfig {
   int autozero_samples = 1000;                 // samples averaged at start-up (motor command zero)
   float overload_Nm = 600.0f;                  // 2 x the 300 N·m nominal
   float max_rate_Nm_per_s = 2.0e5f;            // |d tau_J/dt| above this is implausible
+  int max_stale_ticks = 3;  // the same conversion this many ticks in a row: kAdcStale
 };
 
 struct EncoderConfig {
@@ -36,9 +37,21 @@ struct PidConfig {
   float back_calculation_gain_per_s = 50.0f;  // tracking gain for kBackCalculation
 };
 
+// Ranges a setpoint must respect (otherwise kOutOfRange), and the limits' own ranges.
+inline constexpr float kMaxSetpointAngleRad = 1.0e4f;
+inline constexpr float kMaxSetpointVelocityRadS = 1.0e3f;
+
 struct LimitsConfig {
   float torque_limit_Nm = 300.0f;      // |tau_Md| limit
   float slew_limit_Nm_per_s = 1.0e5f;  // |d tau_Md/dt| limit
+  // Joint range: position setpoints are clamped into [position_min_rad, position_max_rad];
+  // beyond it by more than position_margin_rad the joint faults (kPositionLimit). The defaults
+  // span the whole setpoint range (no limit): set them for a real joint.
+  float position_min_rad = -1.0e4f;
+  float position_max_rad = 1.0e4f;
+  float position_margin_rad = 0.1f;
+  float max_velocity_rad_s = 100.0f;  // |omega| above this faults (kOverspeed)
+  float max_encoder_step_rad = 0.5f;  // a position step per tick above this is implausible
 };
 
 struct SupervisorConfig {

@@ -30,6 +30,8 @@ ConfigStatus check_servo_config(const ServoConfig& c, BiquadCascade& q_filter_ou
     return reject("sensor.autozero_samples", "must be 0..1000000");
   if (!positive(s.overload_Nm)) return reject("sensor.overload_Nm", "must be > 0");
   if (!positive(s.max_rate_Nm_per_s)) return reject("sensor.max_rate_Nm_per_s", "must be > 0");
+  if (s.max_stale_ticks < 1 || s.max_stale_ticks > 1000)
+    return reject("sensor.max_stale_ticks", "must be 1..1000");
 
   if (c.encoder.counts_per_rev < 4 || c.encoder.counts_per_rev > (std::int64_t{1} << 32))
     return reject("encoder.counts_per_rev", "must be 4..2^32");
@@ -51,6 +53,17 @@ ConfigStatus check_servo_config(const ServoConfig& c, BiquadCascade& q_filter_ou
   if (!positive(c.limits.torque_limit_Nm)) return reject("limits.torque_limit_Nm", "must be > 0");
   if (!positive(c.limits.slew_limit_Nm_per_s))
     return reject("limits.slew_limit_Nm_per_s", "must be > 0");
+  const LimitsConfig& l = c.limits;
+  if (!finite(l.position_min_rad) || !finite(l.position_max_rad) ||
+      !(l.position_min_rad < l.position_max_rad) || l.position_min_rad < -kMaxSetpointAngleRad ||
+      l.position_max_rad > kMaxSetpointAngleRad)
+    return reject("limits.position_min_rad", "needs min < max, both within +/-1e4 rad");
+  if (!positive(l.position_margin_rad, true) || l.position_margin_rad > 10.0f)
+    return reject("limits.position_margin_rad", "must be 0..10 rad");
+  if (!positive(l.max_velocity_rad_s) || l.max_velocity_rad_s > kMaxSetpointVelocityRadS)
+    return reject("limits.max_velocity_rad_s", "must be > 0 and <= 1000 rad/s");
+  if (!positive(l.max_encoder_step_rad))
+    return reject("limits.max_encoder_step_rad", "must be > 0");
 
   const SupervisorConfig& v = c.supervisor;
   if (v.safe_reaction != SafeReaction::kTorqueOff && v.safe_reaction != SafeReaction::kDampedHold)

@@ -30,15 +30,12 @@ struct PositionSetpoint {
   float tau_ff_Nm = 0.0f;    // torque feedforward
 };
 
-// Ranges a setpoint must respect (otherwise kOutOfRange).
-inline constexpr float kMaxSetpointAngleRad = 1.0e4f;
-inline constexpr float kMaxSetpointVelocityRadS = 1.0e3f;
-
 // The tick's constants that depend on the configuration alone, computed when it is put in
 // force (servo_init, servo_configure) by the expressions the tick would evaluate: the same
 // bits, without the divisions in every tick. dt_s is Servo::dt_s, 1 / rate_Hz.
 struct TickConstants {
   float rad_per_count = 0.0f;      // kTwoPiF / counts_per_rev
+  int cpr_shift = -1;              // log2 counts_per_rev for a power of two, else -1
   float velocity_blend = 0.0f;     // dt_s / (velocity_filter_s + dt_s): the filter's gain
   float slew_step_Nm = 0.0f;       // slew_limit_Nm_per_s * dt_s: the slew limit per tick
   TorqueSensorScale sensor_scale;  // torque_sensor_scale(config.sensor)
@@ -57,6 +54,8 @@ struct Servo {
   bool have_encoder = false;
   float theta_rad = 0.0f;
   float omega_rad_s = 0.0f;
+  std::uint32_t adc_sequence = 0;     // the last conversion_sequence() seen
+  std::uint32_t adc_stale_ticks = 0;  // ticks in a row it stayed the same
 
   // Control state.
   Mode mode = Mode::kDisabled;
@@ -85,17 +84,29 @@ ConfigStatus servo_configure(Servo& servo, const ServoConfig& config);
 
 // One tick at config.rate_Hz on the devices' latest readings (servo_tick.cpp): updates the
 // servo and returns the motor command tau_Md (also left in servo.tau_motor_cmd_Nm).
-float servo_tick_on(Servo& servo, std::int32_t adc_counts, std::int64_t encoder_counts);
+// What one tick reads from its devices (hal/): the servo_tick() below fills it.
+struct TickInputs {
+  std::int32_t adc_counts = 0;
+  std::uint32_t adc_sequence = 0;  // BridgeAdc::conversion_sequence(); 0: not counted
+  std::int64_t encoder_counts = 0;
+  bool encoder_failed = false;  // Encoder::reading_failed()
+  hal::MotorStatus motor;       // MotorCommand::status(), before this tick's command
+};
+float servo_tick_on(Servo& servo, const TickInputs& in);
 
-// One tick at config.rate_Hz: reads the bridge ADC and the encoder, runs servo_tick_on() and
-// commands the motor. Devices of any type with the HAL's read_counts() and command_torque()
-// (hal/): called through the interfaces for a hal::ServoHal, directly (and inlined) for a
-// backend's final device classes.
+// One tick at config.rate_Hz: reads the bridge ADC, the encoder and the motor's status, runs
+// servo_tick_on() and commands the motor. Devices of any type with the HAL's read_counts() and
+// command_torque() (hal/): called through the interfaces for a hal::ServoHal, directly (and
+// inlined) for a backend's final device classes.
 template <class Adc, class Encoder, class Motor>
 void servo_tick(Servo& servo, Adc& bridge_adc, Encoder& encoder, Motor& motor) {
-  const std::int32_t adc_counts = bridge_adc.read_counts();
-  const std::int64_t encoder_counts = encoder.read_counts();
-  motor.command_torque(servo_tick_on(servo, adc_counts, encoder_counts));
+  TickInputs in;
+  in.adc_counts = bridge_adc.read_counts();
+  in.adc_sequence = bridge_adc.conversion_sequence();
+  in.encoder_counts = encoder.read_counts();
+  in.encoder_failed = encoder.reading_failed();
+  in.motor = motor.status();
+  motor.command_torque(servo_tick_on(servo, in));
 }
 inline void servo_tick(Servo& servo, hal::ServoHal& hal) {
   servo_tick(servo, hal.bridge_adc, hal.encoder, hal.motor);

@@ -151,7 +151,17 @@ CommandResult servo_set_jtf(Servo& s, bool enabled) {
 }
 
 void servo_clear_faults(Servo& s) {
-  // A latched fault has already disabled the servo; a healthy one keeps running.
+  // A latched fault has already disabled the servo; a healthy one keeps running. A filter state
+  // that went non-finite restarts from zero (it would never recover by itself).
+  for (int i = 0; i < kMaxBiquads; ++i) {
+    if (!finite(s.q_state.s1[i]) || !finite(s.q_state.s2[i])) {
+      s.q_state = BiquadState{};
+      s.q_feedforward_Nm = 0.0f;
+      break;
+    }
+  }
+  if (!finite(s.omega_rad_s)) s.omega_rad_s = 0.0f;
+  if (!finite(s.pid.integral_Nm)) s.pid.integral_Nm = 0.0f;
   s.faults = 0;
 }
 

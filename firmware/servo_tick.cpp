@@ -2,9 +2,12 @@
 //   bridge ADC -> offset/gain correction -> tau_J (eq. 12) -> Q(s) tau_J -> PID on position
 //   -> tau_Md = Q(s) tau_J + u (eq. 26, eq. 10) -> torque and slew limits -> motor command.
 // The supervisor's latch sits between the measurements and the command, so a fault detected
-// in this tick already commands the safe reaction in this tick.
+// in this tick already commands the safe reaction in this tick. The measurements are checked
+// against the joint's limits (position, velocity, the encoder's plausibility) and the drive's
+// report; a non-finite value anywhere latches kNotFinite and never reaches the motor.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 
 #include "common/constants.hpp"
 #include "firmware/faults.hpp"
@@ -14,31 +17,60 @@ namespace jtf {
 namespace {
 
 // counts / cpr (truncated toward zero, as the / operator). A power-of-two cpr (the usual
-// encoder) takes the shift a compiler emits for a constant power-of-two divisor: the same
-// quotient without a 64-bit division in the tick (tens of cycles on the host, a library call
-// on the Cortex-M4).
-std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr) {
-  if ((cpr & (cpr - 1)) != 0) return counts / cpr;
-  const int shift = std::countr_zero(static_cast<std::uint64_t>(cpr));
+// encoder; cpr_shift = log2 cpr, precomputed) takes the shift a compiler emits for a constant
+// power-of-two divisor: the same quotient without a 64-bit division in the tick (tens of
+// cycles on the host, a library call on the Cortex-M4).
+std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr, int cpr_shift) {
+  if (cpr_shift < 0) return counts / cpr;
   const std::int64_t round_up = (counts >> 63) & (cpr - 1);  // cpr - 1 when counts < 0
-  return (counts + round_up) >> shift;
+  return (counts + round_up) >> cpr_shift;
+}
+
+// float(v) for an int64: through int32 when v fits (one instruction on the Cortex-M4, where the
+// 64-bit conversion is a library call); the same value, so the same rounding.
+float to_float(std::int64_t v) {
+  const auto narrow = static_cast<std::int32_t>(v);
+  return narrow == v ? static_cast<float>(narrow) : static_cast<float>(v);
 }
 
 // Position from the encoder, velocity by differencing the integer counts and a first-order
-// low-pass (the derivative-on-measurement filter of the PID).
-void update_encoder(Servo& s, std::int64_t counts) {
+// low-pass (the derivative-on-measurement filter of the PID). Returns the position step since
+// the previous tick (0 on the first), for the plausibility check.
+float update_encoder(Servo& s, std::int64_t counts) {
   const std::int64_t cpr = s.config.encoder.counts_per_rev;
   const float rad_per_count = s.constants.rad_per_count;
-  const std::int64_t turns = whole_turns(counts, cpr);
-  s.theta_rad = static_cast<float>(turns) * kTwoPiF +
-                static_cast<float>(counts - turns * cpr) * rad_per_count;
+  const std::int64_t turns = whole_turns(counts, cpr, s.constants.cpr_shift);
+  s.theta_rad = to_float(turns) * kTwoPiF + to_float(counts - turns * cpr) * rad_per_count;
+  float step_rad = 0.0f;
   if (s.have_encoder) {
-    const float raw_rad_s =
-        static_cast<float>(counts - s.encoder_counts) * rad_per_count * s.config.rate_Hz;
+    step_rad = to_float(counts - s.encoder_counts) * rad_per_count;
+    const float raw_rad_s = step_rad * s.config.rate_Hz;
     s.omega_rad_s += s.constants.velocity_blend * (raw_rad_s - s.omega_rad_s);
   }
   s.encoder_counts = counts;
   s.have_encoder = true;
+  return step_rad;
+}
+
+// All finite: x * 0 is 0 for a finite x and NaN for a NaN or an infinity, so the sum of the
+// products is exactly 0 only when every value is finite (one comparison instead of one per value).
+template <class... T>
+bool all_finite(T... x) {
+  return ((x * 0.0f) + ...) == 0.0f;
+}
+
+// The measurement faults of the limits (config.hpp LimitsConfig) and of the drive's report.
+FaultBits limit_faults(const LimitsConfig& l, float theta_rad, float omega_rad_s, float step_rad,
+                       const hal::MotorStatus& motor) {
+  FaultBits f = 0;
+  if (std::fabs(step_rad) > l.max_encoder_step_rad) f |= bit(Fault::kEncoderError);
+  if (std::fabs(omega_rad_s) > l.max_velocity_rad_s) f |= bit(Fault::kOverspeed);
+  if (theta_rad < l.position_min_rad - l.position_margin_rad ||
+      theta_rad > l.position_max_rad + l.position_margin_rad)
+    f |= bit(Fault::kPositionLimit);
+  if (motor.fault) f |= bit(Fault::kDriveFault);
+  if (motor.lost) f |= bit(Fault::kDriveLost);
+  return f;
 }
 
 }  // namespace
@@ -46,26 +78,40 @@ void update_encoder(Servo& s, std::int64_t counts) {
 TickConstants tick_constants(const ServoConfig& config) {
   const float dt_s = 1.0f / config.rate_Hz;  // Servo::dt_s
   TickConstants k;
-  k.rad_per_count = kTwoPiF / static_cast<float>(config.encoder.counts_per_rev);
+  const std::int64_t cpr = config.encoder.counts_per_rev;
+  k.rad_per_count = kTwoPiF / static_cast<float>(cpr);
+  k.cpr_shift = (cpr & (cpr - 1)) == 0 ? std::countr_zero(static_cast<std::uint64_t>(cpr)) : -1;
   k.velocity_blend = dt_s / (config.encoder.velocity_filter_s + dt_s);
   k.slew_step_Nm = config.limits.slew_limit_Nm_per_s * dt_s;
   k.sensor_scale = torque_sensor_scale(config.sensor);
   return k;
 }
 
-float servo_tick_on(Servo& s, std::int32_t adc_counts, std::int64_t encoder_counts) {
+float servo_tick_on(Servo& s, const TickInputs& in) {
   const ServoConfig& c = s.config;
   ++s.ticks;
 
   // 1-3. Bridge ADC -> tau_S -> tau_J = alpha tau_S + beta (eq. 12), with the sensor faults.
   FaultBits new_faults =
-      torque_sensor_update(c.sensor, s.constants.sensor_scale, c.rate_Hz, s.sensor, adc_counts);
+      torque_sensor_update(c.sensor, s.constants.sensor_scale, c.rate_Hz, s.sensor, in.adc_counts);
+  // The same conversion served for max_stale_ticks ticks: the ADC stopped converting.
+  if (in.adc_sequence != 0) {
+    s.adc_stale_ticks = in.adc_sequence == s.adc_sequence ? s.adc_stale_ticks + 1 : 0;
+    s.adc_sequence = in.adc_sequence;
+    if (s.adc_stale_ticks >= static_cast<std::uint32_t>(c.sensor.max_stale_ticks))
+      new_faults |= bit(Fault::kAdcStale);
+  }
   const float tau_joint_Nm = s.sensor.tau_joint_Nm;
 
   // Rotor position and velocity. (The tick reads its measurements into locals: the stores to
   // the servo's fields below would otherwise make the compiler read them back from memory.)
-  update_encoder(s, encoder_counts);
+  const float step_rad = update_encoder(s, in.encoder_counts);
   const float theta_rad = s.theta_rad, omega_rad_s = s.omega_rad_s;
+
+  // The joint's limits, the encoder's plausibility, the drive's report; a NaN or Inf measured.
+  new_faults |= limit_faults(c.limits, theta_rad, omega_rad_s, step_rad, in.motor);
+  if (in.encoder_failed) new_faults |= bit(Fault::kEncoderError);
+  if (!all_finite(tau_joint_Nm, theta_rad, omega_rad_s)) new_faults |= bit(Fault::kNotFinite);
 
   // Setpoint watchdog.
   if (s.mode != Mode::kDisabled) {
@@ -90,11 +136,21 @@ float servo_tick_on(Servo& s, std::int32_t adc_counts, std::int64_t encoder_coun
   // 5. u: the PID position loop, or the torque setpoint.
   switch (s.mode) {
     case Mode::kDisabled: s.u_Nm = 0.0f; break;
-    case Mode::kTorque: s.u_Nm = s.torque_setpoint_Nm; break;
+    case Mode::kTorque: {
+      // Held back at a limit: no torque that pushes the joint further beyond it.
+      const float u = s.torque_setpoint_Nm;
+      const bool outward = (theta_rad <= c.limits.position_min_rad && u < 0.0f) ||
+                           (theta_rad >= c.limits.position_max_rad && u > 0.0f);
+      s.u_Nm = outward ? 0.0f : u;
+      break;
+    }
     case Mode::kPosition: {
-      const PidInput in{s.position_setpoint.theta_rad, s.position_setpoint.omega_rad_s,
-                        s.position_setpoint.tau_ff_Nm, theta_rad, omega_rad_s};
-      s.u_Nm = pid_step(c.pid, s.dt_s, s.pid, in);
+      // The setpoint clamped into the joint's range.
+      const float theta_ref = std::clamp(s.position_setpoint.theta_rad, c.limits.position_min_rad,
+                                         c.limits.position_max_rad);
+      const PidInput pid_in{theta_ref, s.position_setpoint.omega_rad_s,
+                            s.position_setpoint.tau_ff_Nm, theta_rad, omega_rad_s};
+      s.u_Nm = pid_step(c.pid, s.dt_s, s.pid, pid_in);
       break;
     }
   }
@@ -127,6 +183,14 @@ float servo_tick_on(Servo& s, std::int32_t adc_counts, std::int64_t encoder_coun
     hi = std::clamp(hi, previous - step, previous + step);
   }
   tau_Md = std::clamp(tau_Md, lo, hi);
+
+  // Nothing non-finite reaches the motor: a filter or loop that blew up latches kNotFinite and
+  // commands zero torque (a NaN passes the clamps above unchanged).
+  if (!all_finite(tau_Md, s.q_feedforward_Nm, s.u_Nm)) {
+    s.faults |= bit(Fault::kNotFinite);
+    s.mode = Mode::kDisabled;
+    tau_Md = 0.0f;
+  }
   s.tau_motor_cmd_Nm = tau_Md;
 
   // 8. The motor command (servo_tick() sends it).

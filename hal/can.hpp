@@ -83,10 +83,11 @@ constexpr const char* to_string(CanStatus status) {
 }
 
 // What a controller knows of its bus's health; the joint's node reports it in BUS_STATUS with
-// every heartbeat. A backend that does not count answers known = false (and zeros).
+// every heartbeat, and a bus-off latches the servo's kBusOff. A backend that does not count
+// errors answers known = false and zero counters (bus_off still tells its state when it knows).
 struct CanErrorCounters {
-  bool known = false;
-  std::uint8_t tec = 0, rec = 0;     // transmit / receive error counters (ISO 11898-1)
+  bool known = false;             // tec, rec, last_error_code and the flags below them are counted
+  std::uint8_t tec = 0, rec = 0;  // transmit / receive error counters (ISO 11898-1)
   std::uint8_t last_error_code = 0;  // bxCAN ESR.LEC: 0 none, 1 stuff, 2 form, 3 ack,
                                      // 4 bit recessive, 5 bit dominant, 6 CRC
   bool bus_off = false;

@@ -1,12 +1,26 @@
-// The motor torque command: the input tau_Md of the actuator H(s) (eq. 26).
+// The motor torque command: the input tau_Md of the actuator H(s) (eq. 26), and what the motor
+// (or the drive behind it) reports every tick.
 #pragma once
+#include <cstdint>
 
 namespace jtf::hal {
+
+struct MotorStatus {
+  bool ready = true;             // able to take torque commands (a drive: brought up and running)
+  bool enabled = true;           // applying the commanded torque now
+  bool fault = false;            // in a fault state, or its bring-up failed
+  bool lost = false;             // its heartbeat or process data stopped arriving
+  std::uint16_t fault_code = 0;  // the drive's own code (CiA 402: the EMCY error code); 0 none
+  bool has_torque = false;       // tau_measured_Nm is the drive's measurement
+  float tau_measured_Nm = 0.0f;
+};
 
 class MotorCommand {
  public:
   // Desired motor torque in N·m, already limited by the servo core. Never blocks.
   virtual void command_torque(float tau_motor_cmd_Nm) = 0;
+  // The latest status; a motor without a drive to report on is always ready and enabled.
+  virtual MotorStatus status() const { return {}; }
 
  protected:
   ~MotorCommand() = default;

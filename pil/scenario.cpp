@@ -124,25 +124,18 @@ void Scenario::tick() {
   // The devices, as the board's drivers serve them (hal/stm32f405: ads131m02, as5047p).
   const bool injected = t >= config_.fault_tick;
   const std::int32_t conversion = plant_.sample_adc();
-  if (injected && config_.fault == InjectedFault::kAdcDataReady) {
-    ++adc_.ticks_without_conversion;  // no data-ready: the last conversion stays
-  } else {
-    adc_.counts = conversion;
-    adc_.ticks_without_conversion = 0;
+  if (!(injected && config_.fault == InjectedFault::kAdcDataReady)) {  // else: no data-ready,
+    adc_.counts = conversion;                                          // the last one stays
+    if (++adc_.sequence == 0) adc_.sequence = 1;
   }
   if (injected && config_.fault == InjectedFault::kBridgeOpen)
     adc_.counts = (std::int32_t{1} << (servo_.config.sensor.adc_bits - 1)) - 1;  // the rail
   encoder_.last_read_bad = injected && config_.fault == InjectedFault::kEncoderError;
   if (!encoder_.last_read_bad) encoder_.counts = plant_.encoder_counts();  // else: kept
 
-  // What the board's drivers and tick timer detect, reported to the supervisor before the tick
-  // (board/main.cpp does the same).
-  FaultBits reported = 0;
-  if (adc_.ticks_without_conversion >= kAdcStaleTicks) reported |= bit(Fault::kAdcStale);
-  if (encoder_.last_read_bad) reported |= bit(Fault::kEncoderError);
-  if (overrun_) reported |= bit(Fault::kOverrun);
+  // An overrun the runner saw, reported before the tick (board/main.cpp does the same).
+  if (overrun_) servo_report_faults(servo_, bit(Fault::kOverrun));
   overrun_ = false;
-  servo_report_faults(servo_, reported);
 
   const std::uint32_t c0 = counter_ != nullptr ? counter_() : 0;
   servo_tick(servo_, adc_, encoder_, motor_);  // the final device classes, as on the board
@@ -193,14 +186,15 @@ int Scenario::exit_code() const {
     return r.faults == 0 && r.frames_rejected == 0 && r.ticks == config_.ticks ? 0 : 1;
   // When the fault becomes detectable: in the fault tick for the rail and the encoder's flag;
   // for the watchdog, once the silence since the last setpoint exceeds the timeout; for the ADC,
-  // once kAdcStaleTicks ticks went without a conversion; for an overrun, after the tick.
+  // once max_stale_ticks ticks went without a conversion; for an overrun, after the tick.
   std::uint32_t detectable = config_.fault_tick;
   if (config_.fault == InjectedFault::kSetpointWatchdog) {
     const std::uint32_t last =
         config_.fault_tick - 1 - (config_.fault_tick - 1 - kEnableTick) % kSetpointPeriod;
     detectable = last + static_cast<std::uint32_t>(kWatchdogS * kRateHz);
   }
-  if (config_.fault == InjectedFault::kAdcDataReady) detectable += kAdcStaleTicks - 1;
+  if (config_.fault == InjectedFault::kAdcDataReady)
+    detectable += static_cast<std::uint32_t>(servo_.config.sensor.max_stale_ticks) - 1;
   if (config_.fault == InjectedFault::kOverrun) detectable += 1;
   if (r.fault_detected_tick == 0 || r.torque_off_tick == 0) return 1;
   return r.torque_off_tick <= detectable + 2 ? 0 : 1;

@@ -44,7 +44,6 @@ inline constexpr std::uint32_t kSetpointPeriod = 100;  // 081#0000003F00000000 e
 inline constexpr std::uint32_t kDisableTick = 19000;   // 041#00
 inline constexpr float kSetpointRad = 0.5f;
 inline constexpr std::uint32_t kSettleTicks = 5000;  // rms error from enable + 0.5 s to disable
-inline constexpr std::uint32_t kAdcStaleTicks = 3;   // ticks without a new conversion: stale
 // The injected overrun: a busy loop of this many iterations inside the fault tick (on the
 // emulated Cortex-M4 two instructions each: four times the 100,000-instruction tick period).
 inline constexpr std::uint32_t kOverrunLoop = 200000;
@@ -86,13 +85,15 @@ class Scenario {
  private:
   struct Adc final : hal::BridgeAdc {  // the latest conversion, as the board's driver serves it
     std::int32_t counts = 0;
-    std::uint32_t ticks_without_conversion = 0;
+    std::uint32_t sequence = 0;
     std::int32_t read_counts() override { return counts; }
+    std::uint32_t conversion_sequence() override { return sequence; }
   };
   struct Encoder final : hal::Encoder {  // the latest good position, and the last read's check
     std::int64_t counts = 0;
     bool last_read_bad = false;
     std::int64_t read_counts() override { return counts; }
+    bool reading_failed() override { return last_read_bad; }
   };
   struct Motor final : hal::MotorCommand {
     float command_Nm = 0.0f;

@@ -90,3 +90,7 @@ jtf_test(test_tick_timer LABEL unit LINK jtf_stm32f405_drivers)
 
 # pil/: the processor-in-the-loop scenario on the host (the target side: ctest -L pil, preset pil).
 jtf_test(test_pil LABEL simulation LINK jtf_pil_scenario jtf_sim)
+
+# The fault matrix (firmware/faults.hpp): every fault injected through the sim backend.
+jtf_test(test_fault_matrix LABEL simulation LINK jtf_closed_loop jtf_can jtf_hal_loopback)
+jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)

@@ -171,8 +171,13 @@ TEST(BusClient, CommandsMoveTheJointAndARefusalIsReported) {
 TEST(BusClient, TelemetryIsDecodedIntoRecords) {
   Bus b;
   Joint& j = b.add(1);
-  j.rig.encoder.counts = 1 << 17;  // an eighth of a turn
-  j.rig.adc.counts = 480;          // 10 N·m on the default calibration
+  j.rig.adc.counts = 480;  // 10 N·m on the default calibration
+  // To an eighth of a turn in 100 ticks (78.5 rad/s, under the velocity limit: a jump there in
+  // one tick would be an implausible encoder step), then at rest.
+  for (int k = 1; k <= 100; ++k) {
+    j.rig.encoder.counts = (std::int64_t{1} << 17) * k / 100;
+    j.tick();
+  }
   for (int i = 0; i < 10; ++i) j.tick();
   const std::vector<TelemetryRecord> records = b.client.collect_telemetry(1, 5, Seconds(0.5));
   ASSERT_EQ(records.size(), 5u);

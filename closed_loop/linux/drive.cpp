@@ -40,10 +40,6 @@ class CanopenDrive final : public Drive {
   }
 
   void tick() override {
-    // The servo core cannot see the master's faults through hal::MotorCommand: disable it
-    // while the drive is unavailable so that its integral does not wind up against zero torque.
-    if (master_.faults() != 0 && joint_.servo.mode != Mode::kDisabled)
-      servo_set_mode(joint_.servo, Mode::kDisabled);
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
     master_.tick();
     drive_.tick(period_s(joint_));

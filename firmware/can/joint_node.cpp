@@ -5,6 +5,7 @@
 
 #include "firmware/can/protocol.hpp"
 #include "firmware/faults.hpp"
+#include "firmware/supervisor.hpp"
 
 namespace jtf::can {
 namespace {
@@ -186,6 +187,8 @@ void send_bus_status(JointNode& node, hal::CanBus& bus) {
 }  // namespace
 
 void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
+  // A robot bus that went bus-off: the joint can no longer hear its host (kBusOff).
+  if (bus.error_counters().bus_off) servo_report_faults(servo, bit(Fault::kBusOff));
   hal::CanFrame frame;
   for (int i = 0; i < kMaxFramesPerTick && bus.receive(frame) == hal::CanStatus::kOk; ++i)
     joint_node_handle(node, servo, frame, bus);

@@ -100,6 +100,19 @@ bool Cia402Master::available() const {
          power_state() == PowerState::kOperationEnabled;
 }
 
+hal::MotorStatus Cia402Master::status() const {
+  const std::uint16_t lost_bits = bit(MasterFault::kHeartbeat) | bit(MasterFault::kPdoTimeout);
+  hal::MotorStatus s;
+  s.ready = phase_ == MasterPhase::kRun;
+  s.enabled = available();
+  s.lost = (faults_ & lost_bits) != 0;
+  s.fault = (faults_ & ~lost_bits) != 0;
+  s.fault_code = last_emcy_code_;
+  s.has_torque = phase_ == MasterPhase::kRun;
+  s.tau_measured_Nm = s.has_torque ? torque_actual_Nm() : 0.0f;
+  return s;
+}
+
 float Cia402Master::torque_actual_Nm() const {
   return per_mille_to_torque(torque_actual_pm_, rated_torque_Nm_);
 }

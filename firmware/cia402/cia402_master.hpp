@@ -90,6 +90,10 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
 
   // hal::MotorCommand: the torque for the next RPDO (zero unless available()).
   void command_torque(float tau_motor_cmd_Nm) override { commanded_Nm_ = tau_motor_cmd_Nm; }
+  // hal::MotorCommand: ready = running, enabled = available(); a heartbeat or PDO timeout is
+  // `lost`, every other master fault (the drive's own, a failed bring-up, bus-off) `fault`,
+  // with the drive's last EMCY code.
+  hal::MotorStatus status() const override;
   // hal::Encoder: position actual 0x6064, extended to 64 bits across INT32 wrap-arounds.
   std::int64_t read_counts() override { return position_counts_; }
 

@@ -37,6 +37,12 @@ class SocketCan final : public CanBus {
   CanStatus receive(CanFrame& frame) override;
 
   bool bus_off() const { return bus_off_; }
+  // The kernel's error frames give the bus-off state, not the counters (known = false).
+  CanErrorCounters error_counters() const override {
+    CanErrorCounters c;
+    c.bus_off = bus_off_;
+    return c;
+  }
   const SocketCanStats& stats() const { return stats_; }
   // Controller state by libsocketcan ("error-active", "bus-off", ...; "unknown" on vcan).
   std::string link_state() const;

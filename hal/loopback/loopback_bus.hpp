@@ -36,6 +36,12 @@ class Endpoint final : public CanBus {
   // Bus-off (true) and recovery (false), as a controller's error counters would decide.
   void set_bus_off(bool off) { bus_off_ = off; }
   bool bus_off() const { return bus_off_; }
+  // No error counters; the bus-off state set above (known = false).
+  CanErrorCounters error_counters() const override {
+    CanErrorCounters c;
+    c.bus_off = bus_off_;
+    return c;
+  }
 
  private:
   friend class LoopbackBus;

@@ -65,6 +65,12 @@ class Ads131m02 final : public jtf::hal::BridgeAdc {
 
   // Tick side. Never waits: the latest conversion with a good CRC (0 before the first).
   std::int32_t read_counts() override;
+  // hal::BridgeAdc: changes with every published conversion (frames + 1, never 0), so the servo
+  // core sees a lost data-ready as the same sequence tick after tick.
+  std::uint32_t conversion_sequence() override {
+    const std::uint32_t n = frames_.load(std::memory_order_acquire) + 1u;
+    return n != 0 ? n : 1u;
+  }
   Conversion latest() const;
   // Once per tick: counts the ticks without a new conversion.
   void tick_check();

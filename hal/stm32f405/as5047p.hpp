@@ -68,6 +68,8 @@ class As5047p final : public jtf::hal::Encoder {
 
   // Tick side. Never waits: the latest good position, 0 until the first.
   std::int64_t read_counts() override;
+  // hal::Encoder: the last answer had a parity error or the error flag (position kept).
+  bool reading_failed() override { return last_read_bad_.load(std::memory_order_acquire); }
   Status status() const;
 
  private:

@@ -162,6 +162,25 @@ std::string markdown_frame_table() {
   return out.str();
 }
 
+std::string markdown_fault_table() {
+  const auto cell = [](const char* text) {  // a '|' inside a table cell is written '\|'
+    std::string out;
+    for (const char* c = text; *c != '\0'; ++c)
+      out += *c == '|' ? std::string("\\|") : std::string(1, *c);
+    return out;
+  };
+  std::ostringstream s;
+  s << "| bit | code | name | detected by | reaction | cleared by CLEAR_FAULTS once |\n"
+    << "| --- | --- | --- | --- | --- | --- |\n";
+  for (const FaultName& f : kFaultNames) {
+    if (f.fault == Fault::kNone) continue;
+    s << "| " << bit_of(bit(f.fault)) << " | " << bit(f.fault) << " | `" << f.name << "` | "
+      << cell(f.detection) << " | disabled, supervisor.safe_reaction in the same tick | "
+      << cell(f.clearing) << " |\n";
+  }
+  return s.str();
+}
+
 std::string markdown_param_table() {
   std::ostringstream out;
   out << "| index | name | unit | writable |\n| --- | --- | --- | --- |\n";

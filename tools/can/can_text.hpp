@@ -15,6 +15,9 @@ namespace jtf::can {
 std::string dbc_text(std::uint8_t node);
 std::string markdown_frame_table();
 std::string markdown_param_table();
+// docs/faults.md's table: each fault of firmware/faults.hpp with its bit, code, detection,
+// reaction and clearing.
+std::string markdown_fault_table();
 
 // A parameter's name: "pid.kp"; a Q coefficient "q.section[1].B2"; "unknown".
 std::string param_name(Param p);

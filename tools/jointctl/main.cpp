@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   auto* decode = app.add_subcommand("decode", "decode a candump log read from stdin");
   auto* dbc = app.add_subcommand("dbc", "print the DBC file for --node");
   auto* doc = app.add_subcommand("doc", "print the frame and parameter tables (Markdown)");
+  auto* faults_doc = app.add_subcommand("faults", "print the fault table (Markdown)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
   }
   if (*doc) {
     std::cout << markdown_frame_table() << "\n" << markdown_param_table();
+    return 0;
+  }
+  if (*faults_doc) {
+    std::cout << markdown_fault_table();
     return 0;
   }
   std::optional<Param> param;
