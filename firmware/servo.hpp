@@ -34,11 +34,13 @@ struct PositionSetpoint {
 // force (servo_init, servo_configure) by the expressions the tick would evaluate: the same
 // bits, without the divisions in every tick. dt_s is Servo::dt_s, 1 / rate_Hz.
 struct TickConstants {
-  float rad_per_count = 0.0f;      // kTwoPiF / counts_per_rev
-  int cpr_shift = -1;              // log2 counts_per_rev for a power of two, else -1
-  float velocity_blend = 0.0f;     // dt_s / (velocity_filter_s + dt_s): the filter's gain
-  float slew_step_Nm = 0.0f;       // slew_limit_Nm_per_s * dt_s: the slew limit per tick
-  TorqueSensorScale sensor_scale;  // torque_sensor_scale(config.sensor)
+  float rad_per_count = 0.0f;        // kTwoPiF / counts_per_rev
+  int cpr_shift = -1;                // log2 counts_per_rev for a power of two, else -1
+  float theta_fault_min_rad = 0.0f;  // position_min_rad - position_margin_rad
+  float theta_fault_max_rad = 0.0f;  // position_max_rad + position_margin_rad
+  float velocity_blend = 0.0f;       // dt_s / (velocity_filter_s + dt_s): the filter's gain
+  float slew_step_Nm = 0.0f;         // slew_limit_Nm_per_s * dt_s: the slew limit per tick
+  TorqueSensorScale sensor_scale;    // torque_sensor_scale(config.sensor)
 };
 TickConstants tick_constants(const ServoConfig& config);
 
@@ -100,12 +102,10 @@ float servo_tick_on(Servo& servo, const TickInputs& in);
 // inlined) for a backend's final device classes.
 template <class Adc, class Encoder, class Motor>
 void servo_tick(Servo& servo, Adc& bridge_adc, Encoder& encoder, Motor& motor) {
-  TickInputs in;
-  in.adc_counts = bridge_adc.read_counts();
-  in.adc_sequence = bridge_adc.conversion_sequence();
-  in.encoder_counts = encoder.read_counts();
-  in.encoder_failed = encoder.reading_failed();
-  in.motor = motor.status();
+  // (A braced list evaluates its elements in order: the counts, then the sequence of the
+  // conversion just read.)
+  const TickInputs in{bridge_adc.read_counts(), bridge_adc.conversion_sequence(),
+                      encoder.read_counts(), encoder.reading_failed(), motor.status()};
   motor.command_torque(servo_tick_on(servo, in));
 }
 inline void servo_tick(Servo& servo, hal::ServoHal& hal) {

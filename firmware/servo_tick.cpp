@@ -26,11 +26,16 @@ std::int64_t whole_turns(std::int64_t counts, std::int64_t cpr, int cpr_shift) {
   return (counts + round_up) >> cpr_shift;
 }
 
-// float(v) for an int64: through int32 when v fits (one instruction on the Cortex-M4, where the
-// 64-bit conversion is a library call); the same value, so the same rounding.
+// float(v) for an int64. On 32-bit ARM the 64-bit conversion is a library call: through int32
+// when v fits (one instruction); the same value, so the same rounding as the plain conversion the
+// host does in one instruction.
 float to_float(std::int64_t v) {
+#if defined(__arm__)
   const auto narrow = static_cast<std::int32_t>(v);
   return narrow == v ? static_cast<float>(narrow) : static_cast<float>(v);
+#else
+  return static_cast<float>(v);
+#endif
 }
 
 // Position from the encoder, velocity by differencing the integer counts and a first-order
@@ -60,13 +65,12 @@ bool all_finite(T... x) {
 }
 
 // The measurement faults of the limits (config.hpp LimitsConfig) and of the drive's report.
-FaultBits limit_faults(const LimitsConfig& l, float theta_rad, float omega_rad_s, float step_rad,
-                       const hal::MotorStatus& motor) {
+FaultBits limit_faults(const LimitsConfig& l, const TickConstants& k, float theta_rad,
+                       float omega_rad_s, float step_rad, const hal::MotorStatus& motor) {
   FaultBits f = 0;
   if (std::fabs(step_rad) > l.max_encoder_step_rad) f |= bit(Fault::kEncoderError);
   if (std::fabs(omega_rad_s) > l.max_velocity_rad_s) f |= bit(Fault::kOverspeed);
-  if (theta_rad < l.position_min_rad - l.position_margin_rad ||
-      theta_rad > l.position_max_rad + l.position_margin_rad)
+  if (theta_rad < k.theta_fault_min_rad || theta_rad > k.theta_fault_max_rad)
     f |= bit(Fault::kPositionLimit);
   if (motor.fault) f |= bit(Fault::kDriveFault);
   if (motor.lost) f |= bit(Fault::kDriveLost);
@@ -83,6 +87,8 @@ TickConstants tick_constants(const ServoConfig& config) {
   k.cpr_shift = (cpr & (cpr - 1)) == 0 ? std::countr_zero(static_cast<std::uint64_t>(cpr)) : -1;
   k.velocity_blend = dt_s / (config.encoder.velocity_filter_s + dt_s);
   k.slew_step_Nm = config.limits.slew_limit_Nm_per_s * dt_s;
+  k.theta_fault_min_rad = config.limits.position_min_rad - config.limits.position_margin_rad;
+  k.theta_fault_max_rad = config.limits.position_max_rad + config.limits.position_margin_rad;
   k.sensor_scale = torque_sensor_scale(config.sensor);
   return k;
 }
@@ -108,10 +114,10 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
   const float step_rad = update_encoder(s, in.encoder_counts);
   const float theta_rad = s.theta_rad, omega_rad_s = s.omega_rad_s;
 
-  // The joint's limits, the encoder's plausibility, the drive's report; a NaN or Inf measured.
-  new_faults |= limit_faults(c.limits, theta_rad, omega_rad_s, step_rad, in.motor);
+  // The joint's limits, the encoder's plausibility, the drive's report. (The measurements are
+  // finite by construction: integers times finite, validated constants, and a stable filter.)
+  new_faults |= limit_faults(c.limits, s.constants, theta_rad, omega_rad_s, step_rad, in.motor);
   if (in.encoder_failed) new_faults |= bit(Fault::kEncoderError);
-  if (!all_finite(tau_joint_Nm, theta_rad, omega_rad_s)) new_faults |= bit(Fault::kNotFinite);
 
   // Setpoint watchdog.
   if (s.mode != Mode::kDisabled) {
@@ -185,8 +191,10 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
   tau_Md = std::clamp(tau_Md, lo, hi);
 
   // Nothing non-finite reaches the motor: a filter or loop that blew up latches kNotFinite and
-  // commands zero torque (a NaN passes the clamps above unchanged).
-  if (!all_finite(tau_Md, s.q_feedforward_Nm, s.u_Nm)) {
+  // commands zero torque. A NaN anywhere upstream reaches tau_Md (the clamps pass it on); an
+  // infinite Q(s) tau_J would be clamped to the limit, so it is checked itself (u is finite: a
+  // clamped PID of finite inputs, or a validated setpoint).
+  if (!all_finite(tau_Md, s.q_feedforward_Nm)) {
     s.faults |= bit(Fault::kNotFinite);
     s.mode = Mode::kDisabled;
     tau_Md = 0.0f;

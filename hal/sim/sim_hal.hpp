@@ -15,7 +15,8 @@ namespace jtf::hal::sim {
 class SimBridgeAdc final : public BridgeAdc {
  public:
   explicit SimBridgeAdc(jtf::sim::Plant& plant) : plant_(plant) {}
-  std::int32_t read_counts() override {
+  // Inlined into the closed loop's tick (the simulation's hot path).
+  [[gnu::always_inline]] std::int32_t read_counts() override {
     const std::int32_t counts = plant_.sample_adc();  // one conversion per tick
     if (stuck) return last_;                          // no new conversion: the last one again
     if (++sequence_ == 0) sequence_ = 1;
