@@ -14,18 +14,21 @@ namespace {
 
 using closed_loop::SimJoint;
 
-// Running RMS / max of the tracking error and RMS of tau_J over the scored window.
+// Running RMS / max of the tracking error (the rotor encoder's, and the link's) and RMS of
+// tau_J over the scored window.
 struct Score {
-  double sum_e2 = 0, max_e = 0, sum_tau2 = 0;
+  double sum_e2 = 0, max_e = 0, sum_tau2 = 0, sum_link_e2 = 0;
   std::uint64_t n = 0;
-  void add(double error, double tau_joint) {
+  void add(double error, double link_error, double tau_joint) {
     sum_e2 += error * error;
     max_e = std::fmax(max_e, std::fabs(error));
+    sum_link_e2 += link_error * link_error;
     sum_tau2 += tau_joint * tau_joint;
     ++n;
   }
   void store(ExperimentResult& r) const {
     r.rms_error_rad = n ? std::sqrt(sum_e2 / static_cast<double>(n)) : 0.0;
+    r.rms_link_error_rad = n ? std::sqrt(sum_link_e2 / static_cast<double>(n)) : 0.0;
     r.max_error_rad = max_e;
     r.rms_tau_joint_Nm = n ? std::sqrt(sum_tau2 / static_cast<double>(n)) : 0.0;
   }
@@ -38,7 +41,7 @@ struct Recorder {
   void add(ExperimentResult& r, const SimJoint& j, double theta_ref) {
     if (count++ % every != 0) return;
     r.trace.push_back({j.time_s(), theta_ref, static_cast<double>(j.servo.theta_rad),
-                       static_cast<double>(j.servo.sensor.tau_joint_Nm),
+                       j.plant.theta_load_rad(), static_cast<double>(j.servo.sensor.tau_joint_Nm),
                        static_cast<double>(j.servo.tau_motor_cmd_Nm),
                        j.plant.tau_disturbance_Nm()});
   }
@@ -96,7 +99,9 @@ struct Run {
                                        static_cast<float>(tau_ff)});
       joint.tick();
       result.faults |= joint.servo.faults;
-      if (score) score->add(ref.theta - joint.servo.theta_rad, joint.servo.sensor.tau_joint_Nm);
+      if (score)
+        score->add(ref.theta - joint.servo.theta_rad, ref.theta - joint.plant.theta_load_rad(),
+                   joint.servo.sensor.tau_joint_Nm);
       recorder.add(result, joint, ref.theta);
       after_tick(joint.time_s() - t0);
     }
@@ -224,6 +229,7 @@ std::string to_json(const ExperimentResult& r) {
   std::ostringstream out;
   out.precision(9);
   out << "{\"experiment\": \"" << r.experiment << "\", \"rms_error_rad\": " << r.rms_error_rad
+      << ", \"rms_link_error_rad\": " << r.rms_link_error_rad
       << ", \"max_error_rad\": " << r.max_error_rad
       << ", \"rms_tau_joint_Nm\": " << r.rms_tau_joint_Nm << ", \"ticks\": " << r.ticks
       << ", \"faults\": " << r.faults;
@@ -239,10 +245,10 @@ void write_csv(const ExperimentResult& r, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw ConfigError(path + ": cannot write");
   out.precision(9);
-  out << "t,theta_ref,theta,tau_joint,tau_motor_cmd,tau_disturbance\n";
+  out << "t,theta_ref,theta,theta_link,tau_joint,tau_motor_cmd,tau_disturbance\n";
   for (const TraceRow& row : r.trace)
-    out << row.t << ',' << row.theta_ref << ',' << row.theta << ',' << row.tau_joint << ','
-        << row.tau_motor_cmd << ',' << row.tau_disturbance << '\n';
+    out << row.t << ',' << row.theta_ref << ',' << row.theta << ',' << row.theta_link << ','
+        << row.tau_joint << ',' << row.tau_motor_cmd << ',' << row.tau_disturbance << '\n';
 }
 
 }  // namespace jtf::closed_loop

@@ -22,12 +22,13 @@ struct ExperimentOptions {
 
 // One row of the trace, SI units (the CSV columns).
 struct TraceRow {
-  double t, theta_ref, theta, tau_joint, tau_motor_cmd, tau_disturbance;
+  double t, theta_ref, theta, theta_link, tau_joint, tau_motor_cmd, tau_disturbance;
 };
 
 struct ExperimentResult {
   std::string experiment;
-  double rms_error_rad = 0.0;  // theta_ref - theta over the scored window
+  double rms_error_rad = 0.0;       // theta_ref - theta (the rotor encoder) over the window
+  double rms_link_error_rad = 0.0;  // theta_ref - theta_L (the link, past the sensor's spring)
   double max_error_rad = 0.0;
   double rms_tau_joint_Nm = 0.0;
   std::uint64_t ticks = 0;

@@ -21,6 +21,10 @@ struct PidInput {
   float omega_rad_s;
 };
 
+// Without an integrator (ki = 0) the integral term only holds the offset of a bumpless transfer:
+// it then bleeds to zero with this time constant, so the loop ends as the configured PD.
+inline constexpr float kTransferBleedS = 0.1f;
+
 // kp e + kd (omega_d - omega) + tau_ff: the terms without the integral.
 inline float pid_proportional_derivative(const PidConfig& c, const PidInput& in) {
   return c.kp * (in.theta_ref_rad - in.theta_rad) + c.kd * (in.omega_ref_rad_s - in.omega_rad_s) +
@@ -44,6 +48,7 @@ inline float pid_step(const PidConfig& c, float dt_s, PidState& state, const Pid
     // Back-calculation: bleed the integral by the saturation excess.
     integral_rate += c.back_calculation_gain_per_s * (u - unlimited);
   }
+  if (c.ki == 0.0f) integral_rate -= state.integral_Nm / kTransferBleedS;  // the offset bleeds
   state.integral_Nm = std::clamp(state.integral_Nm + integral_rate * dt_s, -c.integrator_limit_Nm,
                                  c.integrator_limit_Nm);
   return u;

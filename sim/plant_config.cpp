@@ -57,6 +57,13 @@ void validate(const PlantConfig& c) {
   require(finite_nonnegative(c.load.mass_kg), "load.mass_kg", "must be >= 0");
   require(std::isfinite(c.load.com_m), "load.com_m", "must be finite");
   require(std::isfinite(c.load.axial_offset_m), "load.axial_offset_m", "must be finite");
+  // About the joint axis the link's inertia is at least that of its mass at its centre of mass
+  // (parallel-axis theorem, a point mass: m l^2); less is no physical link.
+  require(c.load.inertia_kgm2 >= c.load.mass_kg * c.load.com_m * c.load.com_m, "load.inertia_kgm2",
+          "must be >= mass_kg * com_m^2 (a link's inertia about the axis is at least m l^2)");
+  // The step before what is checked against it.
+  require(finite_positive(c.max_step_s) && c.max_step_s <= 1e-2, "sim.max_step_s",
+          "must be in (0, 0.01] s");
   const DisturbanceConfig& d = c.disturbance;
   require(finite_nonnegative(d.rms_Nm), "disturbance.rms_Nm", "must be >= 0");
   require(finite_positive(d.bandwidth_Hz) && d.bandwidth_Hz < 0.25 / c.max_step_s,
@@ -66,8 +73,6 @@ void validate(const PlantConfig& c) {
   require(finite_nonnegative(d.start_s), "disturbance.start_s", "must be >= 0");
   require(c.encoder_counts_per_rev >= 4, "encoder.counts_per_rev", "must be >= 4");
   require(std::isfinite(c.gravity_m_s2), "gravity_m_s2", "must be finite");
-  require(finite_positive(c.max_step_s) && c.max_step_s <= 1e-2, "sim.max_step_s",
-          "must be in (0, 0.01] s");
   require(std::isfinite(c.initial_theta_rad), "initial_theta_rad", "must be finite");
 }
 

@@ -15,13 +15,13 @@ endfunction()
 
 # A good run: JSON keys and the CSV header.
 expect_exit(0 ${JTF} sim payload --q one --seconds 2 --csv ${work}/p.csv)
-foreach(key rms_error_rad max_error_rad rms_tau_joint_Nm ticks faults)
+foreach(key rms_error_rad rms_link_error_rad max_error_rad rms_tau_joint_Nm ticks faults)
   if(NOT last_out MATCHES "\"${key}\": ")
     message(FATAL_ERROR "JSON lacks ${key}: ${last_out}")
   endif()
 endforeach()
 file(STRINGS ${work}/p.csv header LIMIT_COUNT 1)
-if(NOT header STREQUAL "t,theta_ref,theta,tau_joint,tau_motor_cmd,tau_disturbance")
+if(NOT header STREQUAL "t,theta_ref,theta,theta_link,tau_joint,tau_motor_cmd,tau_disturbance")
   message(FATAL_ERROR "CSV header: ${header}")
 endif()
 

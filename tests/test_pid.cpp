@@ -72,4 +72,27 @@ TEST(Pid, ModeChangeIsBumpless) {
   EXPECT_NEAR(rig.motor.last, before, 1e-2f);
 }
 
+// ki = 0: the transfer's offset must not stay in the integrator for good. Bumpless at the
+// switch, then e^(-t / kTransferBleedS): after 1 s (10 time constants) below 1e-4 of it, and the
+// command is Q tau_J + PD alone (the joint at its setpoint: PD = 0, so Q tau_J = 5 N·m).
+TEST(Pid, WithoutAnIntegratorTheTransferOffsetBleedsAway) {
+  ServoConfig config;
+  config.pid.ki = 0.0f;
+  Rig rig(config);
+  rig.zero();
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
+  servo_set_torque(rig.servo, 15.0f);
+  rig.adc.counts = 240;  // tau_J = 5 N·m, Q = 1: tau_Md = 20 N·m
+  rig.tick(300);
+  const float before = rig.motor.last;
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kPosition), CommandResult::kOk);
+  const float offset = rig.servo.pid.integral_Nm;
+  EXPECT_NEAR(offset, 15.0f, 1e-3f);  // what keeps the switch bumpless
+  rig.tick();
+  EXPECT_NEAR(rig.motor.last, before, 0.02f);  // one tick of bleed: 15 * 1e-3 N·m
+  rig.tick(10000);
+  EXPECT_LT(std::fabs(rig.servo.pid.integral_Nm), 1e-4f * offset);
+  EXPECT_NEAR(rig.motor.last, 5.0f, 1e-2f);
+}
+
 }  // namespace

@@ -77,6 +77,16 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
   expect_error("servo: {supervisor: {safe_reaction: panic}}", "servo.supervisor.safe_reaction");
   expect_error("servo: {calibration: {sensor_gain_Nm_per_V: 0}}",
                "servo.calibration.sensor_gain_Nm_per_V");
+  // A link lighter about its axis than its own mass at its centre of mass (7.2 kg at 0.25 m:
+  // m l^2 = 0.45 kg·m²) is impossible; exactly m l^2 (a point mass) is not.
+  expect_error("load: {inertia_kgm2: 0.4}", "load.inertia_kgm2");
+  EXPECT_NO_THROW(parse("load: {inertia_kgm2: 0.45}"));
+  // A bad step is reported under its own key (it used to surface as disturbance.bandwidth_Hz).
+  expect_error("sim: {max_step_s: 0}", "sim.max_step_s");
+  expect_error("sim: {max_step_s: 1}", "sim.max_step_s");
+  expect_error("servo: {limits: {position_min_rad: 1, position_max_rad: 0}}",
+               "servo.limits.position_min_rad");
+  expect_error("servo: {limits: {max_velocity_rad_s: 0}}", "servo.limits.max_velocity_rad_s");
 }
 
 TEST(RigConfig, CorruptYamlIsAnError) {

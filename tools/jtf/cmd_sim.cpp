@@ -66,16 +66,17 @@ RigConfig rig_with_q(RigConfig rig, const std::string& q) {
 
 int run_demo(const RigConfig& rig, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
-  std::printf("%-12s %-5s %16s %16s %14s\n", "experiment", "Q", "rms_error_rad", "max_error_rad",
-              "faults");
+  std::printf("%-12s %-5s %16s %19s %16s %14s\n", "experiment", "Q", "rms_error_rad",
+              "rms_link_error_rad", "max_error_rad", "faults");
   for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
     for (const std::string& q : {std::string("off"), std::string("one")}) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
       const std::string stem = out_dir + "/" + name + "_q_" + q;
       write_csv(r, stem + ".csv");
       write_plot(r, stem + ".svg", name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
-      std::printf("%-12s %-5s %16.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
-                  r.rms_error_rad, r.max_error_rad, static_cast<unsigned>(r.faults));
+      std::printf("%-12s %-5s %16.6f %19.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
+                  r.rms_error_rad, r.rms_link_error_rad, r.max_error_rad,
+                  static_cast<unsigned>(r.faults));
     }
   }
   const ExperimentResult s0 = run_experiment("sensitivity", rig_with_q(rig, "off"), {});
