@@ -5,10 +5,12 @@
 //          [--realtime] [--lock-memory] [--measure-jitter SECONDS] [--save-path FILE]
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <csignal>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "closed_loop/linux/drive.hpp"
 #include "closed_loop/rig_config.hpp"
@@ -16,6 +18,7 @@
 #include "firmware/can/joint_node.hpp"
 #include "hal/linux/loop_runner.hpp"
 #include "hal/linux/socketcan.hpp"
+#include "tools/lib/atomic_file.hpp"
 
 namespace {
 
@@ -26,24 +29,38 @@ struct SaveTarget {
   std::string path;
 };
 
-// SAVE_CONFIG: the servo's tunable parameters as a YAML fragment jointd --config reads back.
+// A float as the shortest text that reads back as the same float (std::to_chars).
+std::string text(float v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
+// SAVE_CONFIG: the servo's tunable parameters as a YAML fragment jointd --config reads back,
+// written atomically (a kill or a power cut during the save leaves the old file or the new one).
 bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNode&) {
   const auto* target = static_cast<const SaveTarget*>(context);
-  std::ofstream out(target->path);
-  if (!out) return false;
+  std::ostringstream out;
   const jtf::ServoConfig& c = servo.config;
-  out << "servo:\n  pid: {kp: " << c.pid.kp << ", ki: " << c.pid.ki << ", kd: " << c.pid.kd
-      << ", output_limit_Nm: " << c.pid.output_limit_Nm
-      << ", integrator_limit_Nm: " << c.pid.integrator_limit_Nm << "}\n"
-      << "  limits: {torque_limit_Nm: " << c.limits.torque_limit_Nm
-      << ", slew_limit_Nm_per_s: " << c.limits.slew_limit_Nm_per_s << "}\n"
+  out << "servo:\n  pid: {kp: " << text(c.pid.kp) << ", ki: " << text(c.pid.ki)
+      << ", kd: " << text(c.pid.kd) << ", output_limit_Nm: " << text(c.pid.output_limit_Nm)
+      << ", integrator_limit_Nm: " << text(c.pid.integrator_limit_Nm) << "}\n"
+      << "  limits: {torque_limit_Nm: " << text(c.limits.torque_limit_Nm)
+      << ", slew_limit_Nm_per_s: " << text(c.limits.slew_limit_Nm_per_s)
+      << ", position_min_rad: " << text(c.limits.position_min_rad)
+      << ", position_max_rad: " << text(c.limits.position_max_rad)
+      << ", position_margin_rad: " << text(c.limits.position_margin_rad)
+      << ", max_velocity_rad_s: " << text(c.limits.max_velocity_rad_s)
+      << ", max_encoder_step_rad: " << text(c.limits.max_encoder_step_rad) << "}\n"
       << "  supervisor: {safe_reaction: "
       << (c.supervisor.safe_reaction == jtf::SafeReaction::kDampedHold ? "damped_hold"
                                                                        : "torque_off")
-      << ", damped_hold_kd: " << c.supervisor.damped_hold_kd
-      << ", watchdog_timeout_s: " << c.supervisor.watchdog_timeout_s << "}\n"
-      << "  calibration: {sensor_gain_Nm_per_V: " << c.sensor.sensor_gain_Nm_per_V << "}\n";
-  return static_cast<bool>(out);
+      << ", damped_hold_kd: " << text(c.supervisor.damped_hold_kd)
+      << ", watchdog_timeout_s: " << text(c.supervisor.watchdog_timeout_s) << "}\n"
+      << "  calibration: {sensor_gain_Nm_per_V: " << text(c.sensor.sensor_gain_Nm_per_V) << "}\n";
+  const std::string error = jtf::tools::write_file_atomically(target->path, out.str());
+  if (!error.empty()) std::cerr << "jointd: SAVE_CONFIG: " << error << "\n";
+  return error.empty();
 }
 
 }  // namespace

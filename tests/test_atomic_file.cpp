@@ -1,0 +1,80 @@
+// tools/lib/atomic_file: a process killed (SIGKILL) at any moment of a save leaves the old file or
+// the new one, never a truncated or mixed one. The child saves 2 MB versions in a loop (each
+// version one repeated letter, so a mix shows); the parent kills it after a random delay, 40
+// times, and reads what is there each time.
+#include "tools/lib/atomic_file.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+constexpr std::size_t kSize = 2u << 20;
+
+bool is_one_whole_version(const std::string& text) {
+  if (text.size() != kSize) return false;
+  return text.find_first_not_of(text[0]) == std::string::npos;
+}
+
+TEST(AtomicFile, WritesAndReplaces) {
+  const std::string dir = testing::TempDir() + "/atomic_file_basic";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/config.yaml";
+  ASSERT_EQ(jtf::tools::write_file_atomically(path, "a: 1\n"), "");
+  EXPECT_EQ(read_all(path), "a: 1\n");
+  ASSERT_EQ(jtf::tools::write_file_atomically(path, "a: 2\n"), "");
+  EXPECT_EQ(read_all(path), "a: 2\n");
+  for (const auto& entry : std::filesystem::directory_iterator(dir))  // no temporary left
+    EXPECT_EQ(entry.path().filename(), "config.yaml");
+  EXPECT_NE(jtf::tools::write_file_atomically(dir + "/missing/x.yaml", "x"), "");
+}
+
+TEST(AtomicFile, AKillDuringASaveLeavesTheOldOrTheNewFile) {
+  const std::string dir = testing::TempDir() + "/atomic_file_kill";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/config.yaml";
+  ASSERT_EQ(jtf::tools::write_file_atomically(path, std::string(kSize, 'a')), "");
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> delay_us(0, 20000);
+  int replaced = 0;
+  for (int round = 0; round < 40; ++round) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (int k = 0;; ++k) {  // killed by the parent
+        if (!jtf::tools::write_file_atomically(path, std::string(kSize, "bcdefgh"[k % 7])).empty())
+          _exit(3);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the writer failed on its own: " << status;
+    const std::string text = read_all(path);
+    ASSERT_TRUE(is_one_whole_version(text))
+        << "round " << round << ": " << text.size() << " bytes, not one whole version";
+    replaced += text[0] != 'a';
+  }
+  EXPECT_GT(replaced, 0);  // the kills did land after some completed saves
+}
+
+}  // namespace
