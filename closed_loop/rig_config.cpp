@@ -123,6 +123,9 @@ void read_servo(const Section& s, ServoConfig& c) {
     l.read("position_margin_rad", c.limits.position_margin_rad);
     l.read("max_velocity_rad_s", c.limits.max_velocity_rad_s);
     l.read("max_encoder_step_rad", c.limits.max_encoder_step_rad);
+    l.read("max_following_error_rad", c.limits.max_following_error_rad);
+    l.read("following_error_s", c.limits.following_error_s);
+    l.read("saturation_s", c.limits.saturation_s);
     l.finish();
   }
   if (s.has("supervisor")) {

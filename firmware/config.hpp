@@ -50,8 +50,11 @@ struct LimitsConfig {
   float position_min_rad = -1.0e4f;
   float position_max_rad = 1.0e4f;
   float position_margin_rad = 0.1f;
-  float max_velocity_rad_s = 100.0f;  // |omega| above this faults (kOverspeed)
-  float max_encoder_step_rad = 0.5f;  // a position step per tick above this is implausible
+  float max_velocity_rad_s = 100.0f;     // |omega| above this faults (kOverspeed)
+  float max_encoder_step_rad = 0.5f;     // a position step per tick above this is implausible
+  float max_following_error_rad = 1.0f;  // position mode: |theta_d - theta| above this ...
+  float following_error_s = 0.5f;        // ... this long is a fault (kFollowingError)
+  float saturation_s = 0.5f;  // |tau_Md| at the torque limit this long is a fault (kSaturation)
 };
 
 struct SupervisorConfig {

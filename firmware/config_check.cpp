@@ -64,6 +64,12 @@ ConfigStatus check_servo_config(const ServoConfig& c, BiquadCascade& q_filter_ou
     return reject("limits.max_velocity_rad_s", "must be > 0 and <= 1000 rad/s");
   if (!positive(l.max_encoder_step_rad))
     return reject("limits.max_encoder_step_rad", "must be > 0");
+  if (!positive(l.max_following_error_rad))
+    return reject("limits.max_following_error_rad", "must be > 0");
+  if (!positive(l.following_error_s) || l.following_error_s > 60.0f)
+    return reject("limits.following_error_s", "must be > 0 and <= 60 s");
+  if (!positive(l.saturation_s) || l.saturation_s > 60.0f)
+    return reject("limits.saturation_s", "must be > 0 and <= 60 s");
 
   const SupervisorConfig& v = c.supervisor;
   if (v.safe_reaction != SafeReaction::kTorqueOff && v.safe_reaction != SafeReaction::kDampedHold)

@@ -12,19 +12,21 @@ namespace jtf {
 
 enum class Fault : std::uint16_t {
   kNone = 0,
-  kAdcRail = 1u << 0,        // bridge ADC at a rail: open bridge or saturated in-amp
-  kOverload = 1u << 1,       // |tau_J| above the overload limit
-  kTorqueRate = 1u << 2,     // |d tau_J / dt| implausibly high (broken wire, glitch)
-  kWatchdog = 1u << 3,       // no setpoint within the watchdog timeout
-  kEncoderError = 1u << 4,   // the encoder's check failed, or its position jumped implausibly
-  kAdcStale = 1u << 5,       // no new bridge ADC conversion for several ticks
-  kOverrun = 1u << 6,        // a tick did not finish before the next one was due
-  kOverspeed = 1u << 7,      // |omega| above limits.max_velocity_rad_s
-  kPositionLimit = 1u << 8,  // theta beyond the position limits and their margin
-  kNotFinite = 1u << 9,      // a NaN or Inf inside the tick (it never reaches the motor)
-  kDriveFault = 1u << 10,    // the motor drive reports a fault (or failed its bring-up)
-  kDriveLost = 1u << 11,     // the drive's heartbeat or its process data stopped
-  kBusOff = 1u << 12,        // the robot bus controller went bus-off
+  kAdcRail = 1u << 0,          // bridge ADC at a rail: open bridge or saturated in-amp
+  kOverload = 1u << 1,         // |tau_J| above the overload limit
+  kTorqueRate = 1u << 2,       // |d tau_J / dt| implausibly high (broken wire, glitch)
+  kWatchdog = 1u << 3,         // no setpoint within the watchdog timeout
+  kEncoderError = 1u << 4,     // the encoder's check failed, or its position jumped implausibly
+  kAdcStale = 1u << 5,         // no new bridge ADC conversion for several ticks
+  kOverrun = 1u << 6,          // a tick did not finish before the next one was due
+  kOverspeed = 1u << 7,        // |omega| above limits.max_velocity_rad_s
+  kPositionLimit = 1u << 8,    // theta beyond the position limits and their margin
+  kNotFinite = 1u << 9,        // a NaN or Inf inside the tick (it never reaches the motor)
+  kDriveFault = 1u << 10,      // the motor drive reports a fault (or failed its bring-up)
+  kDriveLost = 1u << 11,       // the drive's heartbeat or its process data stopped
+  kBusOff = 1u << 12,          // the robot bus controller went bus-off
+  kFollowingError = 1u << 13,  // |theta_d - theta| too large for too long (position mode)
+  kSaturation = 1u << 14,      // tau_Md at the torque limit for too long
 };
 
 using FaultBits = std::uint16_t;
@@ -79,6 +81,14 @@ inline constexpr FaultName kFaultNames[] = {
    "the drive heard again"},
   {Fault::kBusOff, "bus_off", "node: the robot bus controller is bus-off",
    "the controller back on the bus"},
+  {Fault::kFollowingError, "following_error",
+   "tick: |theta_d - theta| > limits.max_following_error_rad for limits.following_error_s (a "
+   "leaky count: also when swinging out there more than half the time) "
+   "(position mode; e.g. a sensor gain calibrated too high, which makes Q tau_J run away)",
+   "none: clears at once (enable again near the setpoint)"},
+  {Fault::kSaturation, "saturation",
+   "tick: |tau_Md| at limits.torque_limit_Nm for limits.saturation_s (a leaky count, as above)",
+   "none: clears at once"},
 };
 // clang-format on
 

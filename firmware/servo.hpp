@@ -34,13 +34,15 @@ struct PositionSetpoint {
 // force (servo_init, servo_configure) by the expressions the tick would evaluate: the same
 // bits, without the divisions in every tick. dt_s is Servo::dt_s, 1 / rate_Hz.
 struct TickConstants {
-  float rad_per_count = 0.0f;        // kTwoPiF / counts_per_rev
-  int cpr_shift = -1;                // log2 counts_per_rev for a power of two, else -1
-  float theta_fault_min_rad = 0.0f;  // position_min_rad - position_margin_rad
-  float theta_fault_max_rad = 0.0f;  // position_max_rad + position_margin_rad
-  float velocity_blend = 0.0f;       // dt_s / (velocity_filter_s + dt_s): the filter's gain
-  float slew_step_Nm = 0.0f;         // slew_limit_Nm_per_s * dt_s: the slew limit per tick
-  TorqueSensorScale sensor_scale;    // torque_sensor_scale(config.sensor)
+  float rad_per_count = 0.0f;               // kTwoPiF / counts_per_rev
+  int cpr_shift = -1;                       // log2 counts_per_rev for a power of two, else -1
+  float theta_fault_min_rad = 0.0f;         // position_min_rad - position_margin_rad
+  float theta_fault_max_rad = 0.0f;         // position_max_rad + position_margin_rad
+  std::uint32_t following_error_ticks = 0;  // following_error_s in ticks
+  std::uint32_t saturation_ticks = 0;       // saturation_s in ticks
+  float velocity_blend = 0.0f;              // dt_s / (velocity_filter_s + dt_s): the filter's gain
+  float slew_step_Nm = 0.0f;                // slew_limit_Nm_per_s * dt_s: the slew limit per tick
+  TorqueSensorScale sensor_scale;           // torque_sensor_scale(config.sensor)
 };
 TickConstants tick_constants(const ServoConfig& config);
 
@@ -75,6 +77,8 @@ struct Servo {
   FaultBits faults = 0;  // latched fault bits (faults.hpp)
   std::uint32_t ticks = 0;
   std::uint32_t ticks_since_setpoint = 0;
+  std::uint32_t following_error_ticks = 0;  // leaky count of ticks beyond the following error
+  std::uint32_t saturated_ticks = 0;        // leaky count of ticks at the torque limit
 };
 
 // First configuration: validates, resets all state and starts the auto-zero.

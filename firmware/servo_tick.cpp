@@ -64,6 +64,13 @@ bool all_finite(T... x) {
   return ((x * 0.0f) + ...) == 0.0f;
 }
 
+// Up by one while `condition` holds, down by one (to 0) while it does not: it reaches n after n
+// ticks in a row, or after n / (2 d - 1) ticks of a condition holding a fraction d > 1/2 of the
+// time.
+std::uint32_t leaky_count(std::uint32_t count, bool condition) {
+  return condition ? count + 1 : (count > 0 ? count - 1 : 0);
+}
+
 // The measurement faults of the limits (config.hpp LimitsConfig) and of the drive's report.
 FaultBits limit_faults(const LimitsConfig& l, const TickConstants& k, float theta_rad,
                        float omega_rad_s, float step_rad, const hal::MotorStatus& motor) {
@@ -89,6 +96,10 @@ TickConstants tick_constants(const ServoConfig& config) {
   k.slew_step_Nm = config.limits.slew_limit_Nm_per_s * dt_s;
   k.theta_fault_min_rad = config.limits.position_min_rad - config.limits.position_margin_rad;
   k.theta_fault_max_rad = config.limits.position_max_rad + config.limits.position_margin_rad;
+  k.following_error_ticks =
+      static_cast<std::uint32_t>(std::ceil(config.limits.following_error_s * config.rate_Hz));
+  k.saturation_ticks =
+      static_cast<std::uint32_t>(std::ceil(config.limits.saturation_s * config.rate_Hz));
   k.sensor_scale = torque_sensor_scale(config.sensor);
   return k;
 }
@@ -127,6 +138,11 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
       new_faults |= bit(Fault::kWatchdog);
   }
 
+  // Too long far from the setpoint, or at the torque limit (counted by the previous ticks).
+  if (s.following_error_ticks >= s.constants.following_error_ticks)
+    new_faults |= bit(Fault::kFollowingError);
+  if (s.saturated_ticks >= s.constants.saturation_ticks) new_faults |= bit(Fault::kSaturation);
+
   // Supervisor: any fault latches and disables the servo until cleared.
   if (new_faults != 0) {
     s.faults |= new_faults;
@@ -141,13 +157,17 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
 
   // 5. u: the PID position loop, or the torque setpoint.
   switch (s.mode) {
-    case Mode::kDisabled: s.u_Nm = 0.0f; break;
+    case Mode::kDisabled:
+      s.u_Nm = 0.0f;
+      s.following_error_ticks = 0;
+      break;
     case Mode::kTorque: {
       // Held back at a limit: no torque that pushes the joint further beyond it.
       const float u = s.torque_setpoint_Nm;
       const bool outward = (theta_rad <= c.limits.position_min_rad && u < 0.0f) ||
                            (theta_rad >= c.limits.position_max_rad && u > 0.0f);
       s.u_Nm = outward ? 0.0f : u;
+      s.following_error_ticks = 0;
       break;
     }
     case Mode::kPosition: {
@@ -157,6 +177,11 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
       const PidInput pid_in{theta_ref, s.position_setpoint.omega_rad_s,
                             s.position_setpoint.tau_ff_Nm, theta_rad, omega_rad_s};
       s.u_Nm = pid_step(c.pid, s.dt_s, s.pid, pid_in);
+      // Following error: far from the setpoint for too long (the fault latches next tick). A
+      // leaky count (up when far, down when not) so that a joint swinging far from its setpoint
+      // most of the time faults too.
+      const bool far = std::fabs(theta_ref - theta_rad) > c.limits.max_following_error_rad;
+      s.following_error_ticks = leaky_count(s.following_error_ticks, far);
       break;
     }
   }
@@ -189,6 +214,8 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
     hi = std::clamp(hi, previous - step, previous + step);
   }
   tau_Md = std::clamp(tau_Md, lo, hi);
+  // Sustained saturation: at the torque limit for too long (the fault latches next tick).
+  s.saturated_ticks = leaky_count(s.saturated_ticks, std::fabs(tau_Md) >= limit);
 
   // Nothing non-finite reaches the motor: a filter or loop that blew up latches kNotFinite and
   // commands zero torque. A NaN anywhere upstream reaches tau_Md (the clamps pass it on); an

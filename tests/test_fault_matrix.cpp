@@ -298,3 +298,46 @@ TEST(FaultMatrix, TorqueModeIsHeldBackAtALimit) {
 
 }  // namespace
 }  // namespace jtf
+
+namespace jtf {
+namespace {
+
+// A sensor gain calibrated too high by the factor k makes Q tau_J a positive feedback of gain k
+// on the link's torque; with Q = 1 it runs away beyond eq. 24's bound k = (J + I_L)/(H(0) I_L)
+// = 1.6 / (0.957 * 0.6) = 2.79 for this joint. At 4x it swings at the torque limit: it must end
+// in a fault (following error or sustained saturation), not swing there for good; at 2x it holds.
+double run_with_gain_error(double k, FaultBits& faults, float& max_abs_command) {
+  closed_loop::RigConfig c = closed_loop::default_rig_config();
+  c.servo.sensor.sensor_gain_Nm_per_V *= static_cast<float>(k);
+  closed_loop::SimJoint joint(c.plant, c.servo);
+  joint.run_autozero();
+  EXPECT_EQ(servo_set_mode(joint.servo, Mode::kPosition), CommandResult::kOk);
+  max_abs_command = 0.0f;
+  faults = 0;
+  for (int i = 0; i < 50000; ++i) {  // 5 s holding 0.3 rad
+    if (i % 100 == 0) servo_set_position(joint.servo, {kHoldRad, 0.0f, 0.0f});
+    joint.tick();
+    faults |= joint.servo.faults;
+    max_abs_command = std::max(max_abs_command, std::fabs(joint.motor.last_command_Nm));
+    if (joint.servo.faults != 0) {
+      EXPECT_EQ(joint.motor.last_command_Nm, 0.0f);
+      break;
+    }
+  }
+  return joint.plant.theta_rotor_rad();
+}
+
+TEST(FaultMatrix, ASensorGainBeyondTheEq24BoundFaultsInsteadOfRunningAway) {
+  FaultBits faults = 0;
+  float max_abs = 0.0f;
+  run_with_gain_error(4.0, faults, max_abs);
+  EXPECT_TRUE(has(faults, Fault::kFollowingError) || has(faults, Fault::kSaturation))
+      << "faults " << faults;
+  EXPECT_LE(max_abs, closed_loop::default_rig_config().servo.limits.torque_limit_Nm);
+  const double theta = run_with_gain_error(2.0, faults, max_abs);
+  EXPECT_EQ(faults, 0);
+  EXPECT_NEAR(theta, kHoldRad, 0.05);
+}
+
+}  // namespace
+}  // namespace jtf

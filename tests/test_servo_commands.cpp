@@ -48,6 +48,7 @@ TEST(Limits, TorqueAndSlewLimits) {
   ServoConfig c;
   c.limits.torque_limit_Nm = 50.0f;
   c.limits.slew_limit_Nm_per_s = 1000.0f;  // 0.1 N·m per tick
+  c.limits.saturation_s = 10.0f;           // held at the limit on purpose here (2 s, not a fault)
   Rig rig(c);
   rig.zero();
   ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
