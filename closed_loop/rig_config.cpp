@@ -90,6 +90,7 @@ void read_servo(const Section& s, ServoConfig& c) {
     k.read("sensor_gain_Nm_per_V", c.sensor.sensor_gain_Nm_per_V);
     k.read("sensor_offset_Nm", c.sensor.sensor_offset_Nm);
     k.read("autozero_samples", c.sensor.autozero_samples);
+    k.read("autozero_max_velocity_rad_s", c.sensor.autozero_max_velocity_rad_s);
     k.finish();
   }
   if (s.has("faults")) {
@@ -147,6 +148,7 @@ std::string yaml_key_of_servo_key(const std::string& key) {
       {"sensor.sensor_gain_Nm_per_V", "servo.calibration.sensor_gain_Nm_per_V"},
       {"sensor.sensor_offset_Nm", "servo.calibration.sensor_offset_Nm"},
       {"sensor.autozero_samples", "servo.calibration.autozero_samples"},
+      {"sensor.autozero_max_velocity_rad_s", "servo.calibration.autozero_max_velocity_rad_s"},
       {"sensor.overload_Nm", "servo.faults.overload_Nm"},
       {"sensor.max_rate_Nm_per_s", "servo.faults.max_rate_Nm_per_s"},
       {"sensor.max_stale_ticks", "servo.faults.max_stale_ticks"},

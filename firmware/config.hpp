@@ -16,9 +16,11 @@ struct TorqueSensorConfig {
   // eq. 12: tau_J = alpha tau_S + beta, tau_S the sensor output in V.
   float sensor_gain_Nm_per_V = 1.0f / 0.030f;  // alpha: the chapter's 30 mV/N·m
   float sensor_offset_Nm = 0.0f;               // beta: replaced by the auto-zero at start-up
-  int autozero_samples = 1000;                 // samples averaged at start-up (motor command zero)
-  float overload_Nm = 600.0f;                  // 2 x the 300 N·m nominal
-  float max_rate_Nm_per_s = 2.0e5f;            // |d tau_J/dt| above this is implausible
+  int autozero_samples = 1000;  // samples averaged at start-up (motor command zero); 0: none,
+                                // sensor_offset_Nm as configured (a joint that starts loaded)
+  float autozero_max_velocity_rad_s = 0.05f;  // the auto-zero starts over above this speed
+  float overload_Nm = 600.0f;                 // 2 x the 300 N·m nominal
+  float max_rate_Nm_per_s = 2.0e5f;           // |d tau_J/dt| above this is implausible
   int max_stale_ticks = 3;  // the same conversion this many ticks in a row: kAdcStale
 };
 

@@ -30,6 +30,8 @@ ConfigStatus check_servo_config(const ServoConfig& c, BiquadCascade& q_filter_ou
     return reject("sensor.autozero_samples", "must be 0..1000000");
   if (!positive(s.overload_Nm)) return reject("sensor.overload_Nm", "must be > 0");
   if (!positive(s.max_rate_Nm_per_s)) return reject("sensor.max_rate_Nm_per_s", "must be > 0");
+  if (!positive(s.autozero_max_velocity_rad_s))
+    return reject("sensor.autozero_max_velocity_rad_s", "must be > 0");
   if (s.max_stale_ticks < 1 || s.max_stale_ticks > 1000)
     return reject("sensor.max_stale_ticks", "must be 1..1000");
 

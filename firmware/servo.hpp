@@ -121,6 +121,11 @@ CommandResult servo_set_position(Servo& servo, const PositionSetpoint& setpoint)
 CommandResult servo_set_torque(Servo& servo, float tau_Nm);
 CommandResult servo_set_jtf(Servo& servo, bool enabled);
 void servo_clear_faults(Servo& servo);
+// Re-zeros the torque sensor: the next sensor.autozero_samples samples, taken with the rotor at
+// rest, set the offset (eq. 12's beta). Only while disabled (kFaulted otherwise: the servo must
+// be off while the sensor is re-zeroed); only with the link unloaded, which the servo cannot
+// tell (on a link held by gravity the offset would cancel m g l).
+CommandResult servo_start_autozero(Servo& servo);
 // Puts a biquad cascade in force as Q directly (e.g. written over CAN): every section must be
 // finite and stable (|a2| < 1, |a1| < 1 + a2); otherwise nothing changes.
 CommandResult servo_set_q_biquads(Servo& servo, const BiquadCascade& q_filter);

@@ -150,6 +150,13 @@ CommandResult servo_set_jtf(Servo& s, bool enabled) {
   return CommandResult::kOk;
 }
 
+CommandResult servo_start_autozero(Servo& s) {
+  if (s.mode != Mode::kDisabled) return CommandResult::kFaulted;
+  if (s.config.sensor.autozero_samples == 0) return CommandResult::kOutOfRange;
+  torque_sensor_start(s.config.sensor, s.sensor);
+  return CommandResult::kOk;
+}
+
 void servo_clear_faults(Servo& s) {
   // A latched fault has already disabled the servo; a healthy one keeps running. A filter state
   // that went non-finite restarts from zero (it would never recover by itself).

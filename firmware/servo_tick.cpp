@@ -125,6 +125,11 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
   const float step_rad = update_encoder(s, in.encoder_counts);
   const float theta_rad = s.theta_rad, omega_rad_s = s.omega_rad_s;
 
+  // The auto-zero averages a joint at rest only: while the rotor moves it starts over.
+  if (!torque_sensor_zeroed(s.sensor) &&
+      std::fabs(omega_rad_s) > c.sensor.autozero_max_velocity_rad_s) [[unlikely]]
+    torque_sensor_start(c.sensor, s.sensor);
+
   // The joint's limits, the encoder's plausibility, the drive's report. (The measurements are
   // finite by construction: integers times finite, validated constants, and a stable filter.)
   new_faults |= limit_faults(c.limits, s.constants, theta_rad, omega_rad_s, step_rad, in.motor);

@@ -46,4 +46,42 @@ TEST(TorqueSensor, ModesAreRefusedBeforeTheAutoZeroEnds) {
   EXPECT_EQ(rig.servo.mode, Mode::kDisabled);
 }
 
+// The auto-zero averages a joint at rest only: a rotor turning at 0.1 rad/s (above the default
+// 0.05 rad/s) keeps restarting it; once at rest it completes after autozero_samples samples.
+TEST(TorqueSensor, AutozeroWaitsForTheRotorToRest) {
+  Rig rig;
+  rig.adc.counts = 100;
+  const std::int64_t counts_per_tick = static_cast<std::int64_t>(
+      0.1 / rig.servo.config.rate_Hz / (2.0 * 3.141592653589793) *
+      static_cast<double>(rig.servo.config.encoder.counts_per_rev));  // 0.1 rad/s
+  for (int i = 0; i < 3 * rig.servo.config.sensor.autozero_samples; ++i) {
+    rig.encoder.counts += counts_per_tick;
+    rig.tick();
+  }
+  EXPECT_FALSE(torque_sensor_zeroed(rig.servo.sensor));
+  rig.tick(rig.servo.config.sensor.autozero_samples + 20);  // at rest: the velocity filter
+  EXPECT_TRUE(torque_sensor_zeroed(rig.servo.sensor));      // settles in a few ms
+  EXPECT_NEAR(rig.servo.sensor.tau_joint_Nm, 0.0f, 1e-4f);
+}
+
+// AUTOZERO (servo_start_autozero): refused while enabled; disabled, it re-zeros on the samples
+// that follow (here a new offset of 50 counts).
+TEST(TorqueSensor, AutozeroOnCommandOnlyWhileDisabled) {
+  Rig rig;
+  rig.zero();
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kOk);
+  EXPECT_EQ(servo_start_autozero(rig.servo), CommandResult::kFaulted);
+  EXPECT_TRUE(torque_sensor_zeroed(rig.servo.sensor));
+  ASSERT_EQ(servo_set_mode(rig.servo, Mode::kDisabled), CommandResult::kOk);
+  rig.adc.counts = 50;
+  rig.tick();
+  EXPECT_NEAR(rig.servo.sensor.tau_joint_Nm, 50 * kNmPerCount, 1e-4f);
+  ASSERT_EQ(servo_start_autozero(rig.servo), CommandResult::kOk);
+  EXPECT_FALSE(torque_sensor_zeroed(rig.servo.sensor));
+  EXPECT_EQ(servo_set_mode(rig.servo, Mode::kTorque), CommandResult::kNotReady);
+  rig.tick(rig.servo.config.sensor.autozero_samples);
+  EXPECT_TRUE(torque_sensor_zeroed(rig.servo.sensor));
+  EXPECT_NEAR(rig.servo.sensor.tau_joint_Nm, 0.0f, 1e-4f);
+}
+
 }  // namespace

@@ -131,6 +131,7 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
       result = servo_set_jtf(servo, d[0] == static_cast<std::uint8_t>(JtfCommand::kOn));
       break;
     case Function::kClearFaults: servo_clear_faults(servo); break;
+    case Function::kAutozero: result = servo_start_autozero(servo); break;
     case Function::kParamRead: {
       const Param param = param_of(decode_field(spec->fields[0], d));
       float value = 0.0f;

@@ -19,6 +19,7 @@ enum class Function : std::uint8_t {
   kParamRead = 0x06,
   kParamWrite = 0x07,
   kSaveConfig = 0x08,
+  kAutozero = 0x09,  // re-zero the torque sensor now (disabled, unloaded joint)
   // joint -> host
   kParamAck = 0x10,
   kTelemetryMotion = 0x11,  // theta, omega
@@ -200,6 +201,9 @@ inline constexpr FrameSpec kFrames[] = {
    "joint torque feedback on or off"},
   {Function::kClearFaults, "CLEAR_FAULTS", true, 0, 0, {},
    "clears latched faults; the joint stays disabled"},
+  {Function::kAutozero, "AUTOZERO", true, 0, 0, {},
+   "re-zero the torque sensor (sensor.autozero_samples samples, the rotor at rest); refused "
+   "unless disabled. Send it only with the link unloaded: the offset is what the sensor reads"},
   {Function::kParamRead, "PARAM_READ", true, 2, 1,
    {{"index", 0, FieldType::kU16, 1, "", 0, 65535, kNumber}},
    "read a parameter; answered by PARAM_ACK"},
