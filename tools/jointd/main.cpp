@@ -2,7 +2,8 @@
 // servo rate on a fixed-rate loop; the plant is the simulated joint (--drive sim, default) or a
 // CiA 402 drive on a second bus (--drive canopen:IFACE).
 //   jointd --can vcan0 --node 1 [--drive sim|canopen:vcan1] [--config FILE] [--seconds T]
-//          [--realtime] [--lock-memory] [--measure-jitter SECONDS] [--save-path FILE]
+//          [--realtime] [--lock-memory] [--overrun-fault] [--measure-jitter SECONDS]
+//          [--save-path FILE]
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -16,6 +17,7 @@
 #include "closed_loop/rig_config.hpp"
 #include "closed_loop/sim_joint.hpp"
 #include "firmware/can/joint_node.hpp"
+#include "firmware/supervisor.hpp"
 #include "hal/linux/loop_runner.hpp"
 #include "hal/linux/socketcan.hpp"
 #include "tools/lib/atomic_file.hpp"
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
   std::string interface = "vcan0", drive_spec = "sim", config_path, save_path;
   int node_id = 1;
   double seconds = 0.0, jitter_seconds = 0.0;
-  bool realtime = false, lock_memory = false;
+  bool realtime = false, lock_memory = false, overrun_fault = false;
   app.add_option("--can", interface, "robot bus interface");
   app.add_option("--node", node_id, "node id 1..63")->check(CLI::Range(1, 63));
   app.add_option("--drive", drive_spec, "sim | canopen:IFACE");
@@ -78,6 +80,9 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
   app.add_flag("--realtime", realtime, "SCHED_FIFO priority 80");
   app.add_flag("--lock-memory", lock_memory, "mlockall");
+  app.add_flag("--overrun-fault", overrun_fault,
+               "a missed servo period latches the overrun fault (for a real-time kernel; a plain "
+               "one misses periods now and then)");
   app.add_option("--measure-jitter", jitter_seconds,
                  "run this long, then print wake-up latency percentiles (cf. cyclictest)");
   app.add_option("--save-path", save_path, "where SAVE_CONFIG writes (default jointd-NODE.yaml)");
@@ -136,7 +141,9 @@ int main(int argc, char** argv) {
   const auto ticks_limit = static_cast<std::uint64_t>(seconds * options.rate_Hz);
   std::uint64_t bus_off_wait = 0;
   while (!g_stop && (ticks_limit == 0 || loop.ticks() < ticks_limit)) {
-    loop.wait_next();
+    const std::uint64_t missed = loop.wait_next();
+    if (overrun_fault && missed != 0)
+      jtf::servo_report_faults(joint->servo, jtf::bit(jtf::Fault::kOverrun));
     if (bus.bus_off() && ++bus_off_wait % 1000 == 0) bus.restart();  // retry about once a second
     jtf::can::joint_node_tick(node, joint->servo, bus);
     drive->tick();  // the servo tick with the drive's motor/encoder, then the plant
