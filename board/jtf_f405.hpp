@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "board/startup.hpp"
+#include "firmware/cia402/cia402_master.hpp"
 
 namespace jtf::board {
 
@@ -30,6 +31,9 @@ inline constexpr std::uint32_t kRobotBusBps = 1'000'000;
 inline constexpr std::uint32_t kDriveBusBps = 1'000'000;
 inline constexpr std::uint8_t kNodeId = 1;       // on the robot bus (jointctl --node 1)
 inline constexpr std::uint8_t kDriveNodeId = 1;  // the drive's CANopen node-ID
+// The drive cycle (SYNC + PDOs, the drive holding its torque in between): 2 kHz, every 5th tick;
+// its 380 worst-case bits take 76 % of the 1 Mbit/s drive bus (the limit is 80 %).
+inline constexpr std::uint32_t kDriveRateHz = 2'000;
 
 // The bridge ADC (ADS131M02 class) on SPI1, data-ready on PC4 (EXTI4, falling edge).
 inline constexpr Pin kAdcSck{0, 5, 5}, kAdcMiso{0, 6, 5}, kAdcMosi{0, 7, 5};  // PA5-7 AF5
@@ -48,5 +52,9 @@ inline constexpr std::uint8_t kPrioritySensors = 1;  // EXTI4 + SPI1 (equal: one
 inline constexpr std::uint8_t kPriorityTick = 2;     // TIM2: the servo tick
 inline constexpr std::uint8_t kPriorityCan = 3;      // CAN1/CAN2 RX0/RX1
 // Everything else (the idle loop) runs below these.
+
+static_assert(kServoRateHz % kDriveRateHz == 0, "the drive cycle divides the servo rate");
+static_assert(cia402::drive_cycle_bus_load(kDriveRateHz, kDriveBusBps).load <= can::kMaxBusLoad,
+              "the drive cycle must fit 80 % of the drive bus");
 
 }  // namespace jtf::board

@@ -93,6 +93,7 @@ hw::BxCan drive_bus(at<reg::Can>(reg::kCan2Base), at<reg::Can>(reg::kCan1Base), 
 jtf::cia402::Cia402Master drive(drive_bus, [] {
   jtf::cia402::MasterConfig c;
   c.node_id = jtf::board::kDriveNodeId;
+  c.cycle_ticks = jtf::board::kServoRateHz / jtf::board::kDriveRateHz;
   return c;
 }());
 hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));

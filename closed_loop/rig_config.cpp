@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/yaml_section.hpp"
+#include "firmware/cia402/cia402_master.hpp"
 #include "firmware/config_check.hpp"
 
 namespace jtf::closed_loop {
@@ -165,6 +166,11 @@ std::string yaml_key_of_servo_key(const std::string& key) {
 
 RigConfig default_rig_config() { return RigConfig{}; }
 
+std::uint32_t drive_cycle_ticks(const RigConfig& rig) {
+  return static_cast<std::uint32_t>(
+      std::lround(static_cast<double>(rig.servo.rate_Hz) / rig.drive_rate_Hz));
+}
+
 void check_rig_config(const RigConfig& c) {
   try {
     validate(c.plant);
@@ -173,6 +179,23 @@ void check_rig_config(const RigConfig& c) {
   }
   if (!(std::isfinite(c.dynamometer_inertia_kgm2) && c.dynamometer_inertia_kgm2 > 0.0))
     fail("dynamometer.inertia_kgm2", "must be > 0");
+  if (!(std::isfinite(c.drive_bitrate_bps) && c.drive_bitrate_bps >= 1.0e4 &&
+        c.drive_bitrate_bps <= 1.0e6))
+    fail("drive.bitrate_bps", "must be 10 kbit/s .. 1 Mbit/s (classic CAN)");
+  const double servo_rate = static_cast<double>(c.servo.rate_Hz);
+  const double ticks = servo_rate / c.drive_rate_Hz;
+  if (!(std::isfinite(c.drive_rate_Hz) && c.drive_rate_Hz > 0.0 && ticks >= 1.0 &&
+        std::fabs(ticks - std::round(ticks)) < 1e-9 * ticks))
+    fail("drive.rate_Hz", "must divide the servo rate (" + std::to_string(servo_rate) + " Hz)");
+  const can::BusLoad load = cia402::drive_cycle_bus_load(c.drive_rate_Hz, c.drive_bitrate_bps);
+  if (load.load > can::kMaxBusLoad) {
+    std::ostringstream why;
+    why << c.drive_rate_Hz << " Hz needs " << cia402::drive_cycle_worst_bits()
+        << " bits per cycle (SYNC, RPDO1, TPDO1, TPDO2, worst-case stuffing): "
+        << std::lround(100.0 * load.load) << " % of the " << c.drive_bitrate_bps / 1e3
+        << " kbit/s bus; at most " << std::floor(load.max_rate_Hz) << " Hz fits 80 %";
+    fail("drive.rate_Hz", why.str());
+  }
   BiquadCascade q;
   const ConfigStatus status = check_servo_config(c.servo, q);
   if (!status.ok) fail(yaml_key_of_servo_key(status.key), status.message);
@@ -208,6 +231,12 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
     l.read("com_m", c.plant.load.com_m);
     l.read("axial_offset_m", c.plant.load.axial_offset_m);
     l.finish();
+  }
+  if (top.has("drive")) {
+    const Section d(top.node("drive"), "drive");
+    d.read("rate_Hz", c.drive_rate_Hz);
+    d.read("bitrate_bps", c.drive_bitrate_bps);
+    d.finish();
   }
   if (top.has("dynamometer")) {
     const Section d(top.node("dynamometer"), "dynamometer");

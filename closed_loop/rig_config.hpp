@@ -3,6 +3,7 @@
 // value of the wrong type, a NaN/Inf or an out-of-range value throws ConfigError whose message
 // starts with the dotted key, e.g. "servo.pid.kp: must be finite and >= 0". See docs/config.md.
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include "common/input_error.hpp"
@@ -20,7 +21,14 @@ struct RigConfig {
   // The dynamometer rig (disturbance and sensitivity experiments) replaces the load by the
   // hydraulic motor's coupling: this inertia, no gravity.
   double dynamometer_inertia_kgm2 = 0.05;
+  // The motor drive on the drive bus (jointd --drive canopen:IFACE, the board's CAN2): its cycle
+  // (SYNC + PDOs, a divisor of the servo rate; the drive holds its torque in between) and the
+  // bus's bitrate. The check refuses a cycle above 80 % of the bus (cia402 bus load).
+  double drive_rate_Hz = 2000.0;
+  double drive_bitrate_bps = 1.0e6;
 };
+// Servo ticks per drive cycle (servo rate / drive rate).
+std::uint32_t drive_cycle_ticks(const RigConfig& rig);
 
 RigConfig default_rig_config();
 

@@ -262,6 +262,34 @@ TEST(CanProtocol, ParametersAreReadAndWrittenWithAnAcknowledge) {
   EXPECT_EQ(status, static_cast<int>(ParamStatus::kUnknownIndex));
 }
 
+// Issue 10's frames: the heartbeat rate to 0.001 Hz and back to 10 Hz; the heartbeat must come at
+// the new rate at once, not after the old rate's 1000 s period.
+TEST(CanProtocol, ANewRateTakesEffectAtOnce) {
+  Rig rig;
+  rig.drain();
+  rig.send(0x1C1, {0x0B, 0x00, 0x6F, 0x12, 0x83, 0x3A});  // heartbeat_rate_Hz = 0.001
+  rig.tick(2000);
+  rig.drain();
+  rig.send(0x1C1, {0x0B, 0x00, 0x00, 0x00, 0x20, 0x41});  // heartbeat_rate_Hz = 10
+  rig.tick(2000);                                         // 0.2 s: two heartbeats at 10 Hz
+  EXPECT_GE(rig.received(Function::kHeartbeat).size(), 2u);
+}
+
+// The rates must fit the robot bus: telemetry (3 x 135 bits) and heartbeat + BUS_STATUS
+// (2 x 135 bits) within 80 %. At 125 kbit/s with a 10 Hz heartbeat: at most 240 Hz telemetry.
+TEST(CanProtocol, RatesBeyondTheBusAreRefused) {
+  Rig rig;
+  rig.node.bus_bitrate_bps = 125000.0f;
+  EXPECT_NEAR(robot_bus_load(0.0f, 10.0f, 125000.0f).max_rate_Hz, (1.0e5 - 2700.0) / 405.0, 1e-9);
+  EXPECT_EQ(joint_node_write_param(rig.node, rig.joint.servo, Param::kTelemetryRate, 1000.0f),
+            ParamStatus::kBadValue);
+  EXPECT_EQ(rig.node.telemetry_rate_Hz, 100.0f);  // unchanged
+  EXPECT_EQ(joint_node_write_param(rig.node, rig.joint.servo, Param::kTelemetryRate, 200.0f),
+            ParamStatus::kOk);
+  EXPECT_EQ(joint_node_write_param(rig.node, rig.joint.servo, Param::kTelemetryRate, 250.0f),
+            ParamStatus::kBadValue);
+}
+
 TEST(CanProtocol, QBiquadsAreWrittenThenCommittedOnlyIfStable) {
   Rig rig;
   rig.drain();

@@ -87,6 +87,30 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
   expect_error("servo: {limits: {position_min_rad: 1, position_max_rad: 0}}",
                "servo.limits.position_min_rad");
   expect_error("servo: {limits: {max_velocity_rad_s: 0}}", "servo.limits.max_velocity_rad_s");
+  // The drive cycle: a divisor of the servo rate, within 80 % of the drive bus (380 bits a cycle:
+  // 1 Mbit/s carries 2105 Hz; 10 kHz would be 380 %).
+  const auto message = [](const std::string& text) {
+    try {
+      parse(text);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  expect_error("drive: {rate_Hz: 10000}", "drive.rate_Hz");
+  EXPECT_NE(message("drive: {rate_Hz: 10000}").find("10000 Hz needs 380 bits per cycle"),
+            std::string::npos);
+  EXPECT_NE(
+      message("drive: {rate_Hz: 10000}").find("380 % of the 1000 kbit/s bus; at most 2105 Hz"),
+      std::string::npos);
+  expect_error("drive: {rate_Hz: 3000}", "drive.rate_Hz");
+  EXPECT_NE(message("drive: {rate_Hz: 3000}").find("must divide the servo rate"),
+            std::string::npos);
+  EXPECT_NE(
+      message("drive: {rate_Hz: 2000, bitrate_bps: 500000}").find("at most 1052 Hz fits 80 %"),
+      std::string::npos);
+  EXPECT_EQ(drive_cycle_ticks(parse("drive: {rate_Hz: 1000}")), 10u);
+  EXPECT_EQ(drive_cycle_ticks(default_rig_config()), 5u);  // 2 kHz: 76 % of 1 Mbit/s
 }
 
 TEST(RigConfig, CorruptYamlIsAnError) {

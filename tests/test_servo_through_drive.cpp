@@ -45,15 +45,29 @@ struct DirectJoint {
 };
 
 struct DriveJoint {
+  static MasterConfig bench_config(std::uint32_t cycle_ticks) {
+    MasterConfig c;
+    c.cycle_ticks = cycle_ticks;
+    return c;
+  }
+  DriveJoint(const closed_loop::RigConfig& rig, std::uint32_t cycle_ticks)
+      : b(rig.plant, bench_config(cycle_ticks)) {}
   DriveBench b;
   hal::sim::SimBridgeAdc adc{b.plant};
   hal::ServoHal hal{adc, b.master, b.master};
   Servo servo;
 };
 
-TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
+// The drive at the servo rate (cycle_ticks 1: 10 kHz, which the bus could not carry, 380 bits a
+// cycle) and at 2 kHz (cycle_ticks 5, 76 % of 1 Mbit/s). At 2 kHz the drive holds its torque
+// between cycles, up to 4 ticks (0.4 ms) older than the direct joint's: against the position
+// loop (~7 rad/s) that is nothing, so the hold error keeps its bound, but the JTF term's inner
+// loop through the sensor's mode (~800 rad/s) sees a phase lag of ~0.3 rad, so the path differs
+// from the direct joint's during the ramp by more than the quantisation's 0.6 mrad (measured
+// 2.4 mrad): that bound is asserted for the 10 kHz drive only, the 2 kHz figure is printed.
+void holds_a_position_setpoint_like_the_direct_joint(std::uint32_t cycle_ticks) {
   const closed_loop::RigConfig rig = closed_loop::default_rig_config();
-  DriveJoint d;
+  DriveJoint d(rig, cycle_ticks);
   DirectJoint j;
   ASSERT_TRUE(servo_init(d.servo, rig.servo).ok);
   ASSERT_TRUE(servo_init(j.servo, rig.servo).ok);
@@ -95,15 +109,40 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
   EXPECT_LT((60000 - start_tick) * kDt, 6.0);
   EXPECT_GT((60000 - start_tick) * kDt, 5.8);  // 1 s ramp + 4.8 s hold at least
   EXPECT_LT(max_tail_error, 2.0e-3);
-  EXPECT_LT(max_diff, 0.6e-3);
+  if (cycle_ticks == 1) {
+    EXPECT_LT(max_diff, 0.6e-3);
+  }
   EXPECT_EQ(d.servo.faults, 0);
   EXPECT_EQ(d.b.master.faults(), 0);
   EXPECT_TRUE(d.b.master.available());
   // The drive reports the torque holding the link: m g l sin(0.2) = 3.51 N·m (70 per mille).
   EXPECT_NEAR(d.b.master.torque_actual_Nm(), 7.2 * 9.81 * 0.25 * std::sin(0.2), 0.1);
   std::printf(
-      "hold 0.2 rad: error %.3e rad at the end (direct %.3e), max |drive - direct| %.2e rad\n",
-      d.b.plant.theta_load_rad() - 0.2, j.plant.theta_load_rad() - 0.2, max_diff);
+      "drive cycle %u ticks, hold 0.2 rad: error %.3e rad at the end (direct %.3e), max |drive - "
+      "direct| %.2e rad\n",
+      static_cast<unsigned>(cycle_ticks), d.b.plant.theta_load_rad() - 0.2,
+      j.plant.theta_load_rad() - 0.2, max_diff);
+}
+
+TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
+  holds_a_position_setpoint_like_the_direct_joint(1);
+}
+
+TEST(ServoThroughCia402Drive, ADriveCycleOfFiveTicksHoldsItToo) {
+  holds_a_position_setpoint_like_the_direct_joint(5);
+}
+
+// The bus load of the drive cycle: SYNC 55, RPDO1 95, TPDO1 135, TPDO2 95 bits, worst-case
+// stuffing (bus_load.hpp): 380 bits; 1 Mbit/s carries 2105 Hz of it at 80 %, 10 kHz would be
+// 380 %.
+TEST(ServoThroughCia402Drive, TheDriveCycleBusLoad) {
+  EXPECT_EQ(can::can_frame_worst_bits(0), 55);
+  EXPECT_EQ(can::can_frame_worst_bits(8), 135);
+  EXPECT_EQ(cia402::drive_cycle_worst_bits(), 380);
+  const can::BusLoad at_10k = cia402::drive_cycle_bus_load(10000.0, 1.0e6);
+  EXPECT_NEAR(at_10k.load, 3.8, 1e-12);
+  EXPECT_NEAR(at_10k.max_rate_Hz, 0.8e6 / 380.0, 1e-9);
+  EXPECT_NEAR(cia402::drive_cycle_bus_load(2000.0, 1.0e6).load, 0.76, 1e-12);
 }
 
 }  // namespace

@@ -26,9 +26,9 @@ class SimDrive final : public Drive {
 // so every frame between them crosses the kernel's SocketCAN.
 class CanopenDrive final : public Drive {
  public:
-  explicit CanopenDrive(SimJoint& joint)
+  CanopenDrive(SimJoint& joint, std::uint32_t cycle_ticks)
       : joint_(joint),
-        master_(master_bus_, jtf::cia402::MasterConfig{}),
+        master_(master_bus_, master_config(cycle_ticks)),
         drive_(drive_bus_, joint.plant, drive_config(joint)),
         hal_{joint.bridge_adc, master_, master_} {}
 
@@ -47,6 +47,11 @@ class CanopenDrive final : public Drive {
   }
 
  private:
+  static jtf::cia402::MasterConfig master_config(std::uint32_t cycle_ticks) {
+    jtf::cia402::MasterConfig c;
+    c.cycle_ticks = cycle_ticks;
+    return c;
+  }
   static cia402::SimDriveConfig drive_config(const SimJoint& joint) {
     cia402::SimDriveConfig c;
     c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
@@ -62,11 +67,12 @@ class CanopenDrive final : public Drive {
 
 }  // namespace
 
-std::unique_ptr<Drive> make_drive(const std::string& spec, SimJoint& joint, std::string& error) {
+std::unique_ptr<Drive> make_drive(const std::string& spec, SimJoint& joint,
+                                  std::uint32_t cycle_ticks, std::string& error) {
   if (spec == "sim") return std::make_unique<SimDrive>(joint);
   const std::string prefix = "canopen:";
   if (spec.rfind(prefix, 0) == 0 && spec.size() > prefix.size()) {
-    auto drive = std::make_unique<CanopenDrive>(joint);
+    auto drive = std::make_unique<CanopenDrive>(joint, cycle_ticks);
     if (!drive->open(spec.substr(prefix.size()), error)) return nullptr;
     return drive;
   }

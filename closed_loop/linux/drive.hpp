@@ -14,8 +14,9 @@ class Drive {
   virtual void tick() = 0;  // one servo tick and one servo period of the plant
 };
 
-// nullptr and `error` for an unknown spec or a bus that cannot be opened.
+// nullptr and `error` for an unknown spec or a bus that cannot be opened. cycle_ticks: servo
+// ticks per drive cycle (drive_cycle_ticks(rig)) for canopen.
 std::unique_ptr<Drive> make_drive(const std::string& spec, closed_loop::SimJoint& joint,
-                                  std::string& error);
+                                  std::uint32_t cycle_ticks, std::string& error);
 
 }  // namespace jtf::closed_loop

@@ -187,6 +187,17 @@ void send_bus_status(JointNode& node, hal::CanBus& bus) {
 
 }  // namespace
 
+can::BusLoad robot_bus_load(float telemetry_rate_Hz, float heartbeat_rate_Hz, float bitrate_bps) {
+  const int frame_bits = can_frame_worst_bits(8);
+  const double heartbeat_bits = 2.0 * frame_bits * static_cast<double>(heartbeat_rate_Hz);
+  BusLoad l = bus_load(3 * frame_bits, static_cast<double>(telemetry_rate_Hz),
+                       static_cast<double>(bitrate_bps));
+  l.load += heartbeat_bits / static_cast<double>(bitrate_bps);
+  l.max_rate_Hz =
+      (kMaxBusLoad * static_cast<double>(bitrate_bps) - heartbeat_bits) / (3.0 * frame_bits);
+  return l;
+}
+
 void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
   // A robot bus that went bus-off: the joint can no longer hear its host (kBusOff).
   if (bus.error_counters().bus_off) servo_report_faults(servo, bit(Fault::kBusOff));

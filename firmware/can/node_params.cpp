@@ -133,7 +133,17 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
     case Param::kHeartbeatRate:
       if (!(value >= 0.0f && value <= 1000.0f && value <= servo.config.rate_Hz))
         return ParamStatus::kBadValue;
-      (p == Param::kTelemetryRate ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
+      {
+        const bool telemetry = p == Param::kTelemetryRate;
+        const float telemetry_Hz = telemetry ? value : node.telemetry_rate_Hz;
+        const float heartbeat_Hz = telemetry ? node.heartbeat_rate_Hz : value;
+        if (robot_bus_load(telemetry_Hz, heartbeat_Hz, node.bus_bitrate_bps).load > kMaxBusLoad)
+          return ParamStatus::kBadValue;  // more than the bus can carry
+        (telemetry ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
+        // The new rate at once: the next frame goes out now (a countdown left from a slow rate
+        // would otherwise hold it back for as long as that rate's period).
+        (telemetry ? node.ticks_to_telemetry : node.ticks_to_heartbeat) = 0;
+      }
       return ParamStatus::kOk;
     case Param::kQGain: node.pending_q.gain = value; return ParamStatus::kOk;
     case Param::kQCount:

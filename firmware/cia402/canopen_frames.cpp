@@ -121,7 +121,7 @@ bool decode_nmt(const CanFrame& f, NmtCommand& command, std::uint8_t& node) {
 }
 
 // SYNC (CiA 301 7.2.5): COB-ID 0x080, no data.
-CanFrame sync_frame() { return frame(kCobSync, 0); }
+CanFrame sync_frame() { return frame(kCobSync, kSyncBytes); }
 bool is_sync(const CanFrame& f) { return plain(f, kCobSync) && f.dlc <= 1; }
 
 // Heartbeat / boot-up (CiA 301 7.2.8.3.2): COB-ID 0x700+node, 1 byte NMT state.
@@ -157,7 +157,7 @@ bool decode_emcy(const CanFrame& f, std::uint8_t node, std::uint16_t& error_code
 
 // RPDO1 0x200+node: controlword 0x6040 | target torque 0x6071.
 CanFrame encode_rpdo1(std::uint8_t node, const Rpdo1& pdo) {
-  CanFrame f = frame(kCobRpdo1 + node, 4);
+  CanFrame f = frame(kCobRpdo1 + node, kRpdo1Bytes);
   put_u16(&f.data[0], pdo.controlword);
   put_u16(&f.data[2], static_cast<std::uint16_t>(pdo.target_torque));
   return f;
@@ -172,7 +172,7 @@ bool decode_rpdo1(const CanFrame& f, std::uint8_t node, Rpdo1& pdo) {
 
 // TPDO1 0x180+node: statusword 0x6041 | position actual 0x6064 | torque actual 0x6077.
 CanFrame encode_tpdo1(std::uint8_t node, const Tpdo1& pdo) {
-  CanFrame f = frame(kCobTpdo1 + node, 8);
+  CanFrame f = frame(kCobTpdo1 + node, kTpdo1Bytes);
   put_u16(&f.data[0], pdo.statusword);
   put_u32(&f.data[2], static_cast<std::uint32_t>(pdo.position_actual));
   put_u16(&f.data[6], static_cast<std::uint16_t>(pdo.torque_actual));
@@ -189,7 +189,7 @@ bool decode_tpdo1(const CanFrame& f, std::uint8_t node, Tpdo1& pdo) {
 
 // TPDO2 0x280+node: velocity actual 0x606C.
 CanFrame encode_tpdo2(std::uint8_t node, const Tpdo2& pdo) {
-  CanFrame f = frame(kCobTpdo2 + node, 4);
+  CanFrame f = frame(kCobTpdo2 + node, kTpdo2Bytes);
   put_u32(&f.data[0], static_cast<std::uint32_t>(pdo.velocity_actual));
   return f;
 }

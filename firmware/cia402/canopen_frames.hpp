@@ -106,6 +106,9 @@ struct Tpdo2 {
   std::int32_t velocity_actual = 0;  // 0x606C, increments/s
 };
 
+// The data bytes of the cyclic frames (the mapping above), for the bus-load check.
+inline constexpr int kSyncBytes = 0, kRpdo1Bytes = 4, kTpdo1Bytes = 8, kTpdo2Bytes = 4;
+
 hal::CanFrame encode_rpdo1(std::uint8_t node, const Rpdo1& pdo);
 bool decode_rpdo1(const hal::CanFrame& f, std::uint8_t node, Rpdo1& pdo);
 hal::CanFrame encode_tpdo1(std::uint8_t node, const Tpdo1& pdo);

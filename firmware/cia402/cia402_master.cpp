@@ -177,7 +177,11 @@ void Cia402Master::tick() {
     case MasterPhase::kRun: run_step(); break;
     default: break;
   }
-  if (cyclic_) send_cyclic();
+  // The drive cycle: every cycle_ticks ticks (the torque commanded last goes out then).
+  if (cyclic_ && ++cycle_phase_ >= config_.cycle_ticks) {
+    cycle_phase_ = 0;
+    send_cyclic();
+  }
 }
 
 void Cia402Master::intake(const hal::CanFrame& frame) {
@@ -294,7 +298,8 @@ void Cia402Master::run_step() {
     faults_ = static_cast<std::uint16_t>(faults_ & ~bit(MasterFault::kDrive));  // reset succeeded
     reset_pending_ = false;
   }
-  if (++tpdo_ticks_ > config_.pdo_timeout_ticks) return fail(MasterFault::kPdoTimeout);
+  if (++tpdo_ticks_ > config_.pdo_timeout_ticks * config_.cycle_ticks)  // cycles, in ticks
+    return fail(MasterFault::kPdoTimeout);
   // A fault that outlives the reset: give up, bit 7 low again (the next reset is a new edge).
   if (reset_pending_ && ++reset_ticks_ > config_.response_timeout_ticks) reset_pending_ = false;
   if (request_ == DriveRequest::kOperationEnabled && s != PowerState::kOperationEnabled &&

@@ -26,6 +26,7 @@
 #include <cstdint>
 
 #include "common/enum_bits.hpp"
+#include "firmware/can/bus_load.hpp"
 #include "firmware/cia402/canopen_frames.hpp"
 #include "firmware/cia402/cia402_state.hpp"
 #include "firmware/cia402/sdo_client.hpp"
@@ -36,7 +37,10 @@
 namespace jtf::cia402 {
 
 struct MasterConfig {
-  std::uint8_t node_id = 1;                     // the drive's CANopen node-ID (1..127)
+  std::uint8_t node_id = 1;  // the drive's CANopen node-ID (1..127)
+  // The drive cycle: RPDO1 + SYNC (and the drive's TPDOs) every cycle_ticks servo ticks; the
+  // drive holds its torque in between. drive_cycle_bus_load() says what the bus can carry.
+  std::uint32_t cycle_ticks = 1;
   std::uint16_t heartbeat_producer_ms = 10;     // written to the drive's 0x1017; 0: no heartbeat
   std::uint32_t heartbeat_timeout_ticks = 250;  // consumer time: ticks in a row without a
                                                 // heartbeat (25 ms at 10 kHz)
@@ -44,9 +48,21 @@ struct MasterConfig {
   std::uint32_t response_timeout_ticks = 1000;  // boot-up after reset, first TPDO after start,
                                                 // statusword leaving fault after a fault reset
   std::uint32_t enable_timeout_ticks = 1000;    // statusword reaching operation enabled
-  std::uint32_t pdo_timeout_ticks = 10;         // ticks in a row without TPDO1 while running
+  std::uint32_t pdo_timeout_ticks = 10;         // drive cycles (x cycle_ticks ticks) without TPDO1
   std::uint32_t max_rx_frames_per_tick = 16;
 };
+
+// Worst-case bits of one drive cycle: SYNC, RPDO1, TPDO1, TPDO2 (380 bits), and its load at
+// cycle_rate_Hz on a bus of bitrate_bps (can::bus_load).
+constexpr int drive_cycle_worst_bits() {
+  return can::can_frame_worst_bits(canopen::kSyncBytes) +
+         can::can_frame_worst_bits(canopen::kRpdo1Bytes) +
+         can::can_frame_worst_bits(canopen::kTpdo1Bytes) +
+         can::can_frame_worst_bits(canopen::kTpdo2Bytes);
+}
+constexpr can::BusLoad drive_cycle_bus_load(double cycle_rate_Hz, double bitrate_bps) {
+  return can::bus_load(drive_cycle_worst_bits(), cycle_rate_Hz, bitrate_bps);
+}
 
 // Latched master faults (bits); the lowest set bit is the first to report.
 enum class MasterFault : std::uint16_t {
@@ -137,7 +153,8 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
   std::uint32_t wait_ticks_ = 0;  // in the current phase / step
   std::uint8_t setup_step_ = 0;
   bool boot_seen_ = false;
-  bool cyclic_ = false;  // NMT start sent: RPDO + SYNC every tick
+  bool cyclic_ = false;            // NMT start sent: RPDO + SYNC every drive cycle
+  std::uint32_t cycle_phase_ = 0;  // ticks since the last drive cycle
   bool heartbeat_armed_ = false;
   std::uint32_t heartbeat_ticks_ = 0;
   std::uint32_t tpdo_ticks_ = 0;

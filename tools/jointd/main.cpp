@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   try {
     if (!config_path.empty()) rig = jtf::closed_loop::load_rig_config(config_path, rig);
     joint = std::make_unique<jtf::closed_loop::SimJoint>(rig.plant, rig.servo);
-    drive = jtf::closed_loop::make_drive(drive_spec, *joint, error);
+    drive = jtf::closed_loop::make_drive(drive_spec, *joint,
+                                         jtf::closed_loop::drive_cycle_ticks(rig), error);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
