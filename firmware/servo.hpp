@@ -127,7 +127,9 @@ void servo_clear_faults(Servo& servo);
 // tell (on a link held by gravity the offset would cancel m g l).
 CommandResult servo_start_autozero(Servo& servo);
 // Puts a biquad cascade in force as Q directly (e.g. written over CAN): every section must be
-// finite and stable (|a2| < 1, |a1| < 1 + a2); otherwise nothing changes.
+// finite and stable (|a2| < 1, |a1| < 1 + a2), and the cascade's gain at most kMaxQPeakGain at
+// every frequency up to Nyquist (a log grid); otherwise nothing changes.
+inline constexpr double kMaxQPeakGain = 100.0;  // 40 dB: far above any useful JTF filter
 CommandResult servo_set_q_biquads(Servo& servo, const BiquadCascade& q_filter);
 
 }  // namespace jtf

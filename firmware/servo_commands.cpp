@@ -2,11 +2,14 @@
 // takes effect whole or, on a rejection, changes nothing.
 #include <cmath>
 
+#include "common/constants.hpp"
 #include "firmware/faults.hpp"
 #include "firmware/servo.hpp"
 
 namespace jtf {
 namespace {
+
+constexpr int kQGainGridPoints = 96;  // log-spaced: 24 per decade over the 4 decades
 
 bool finite(float x) { return std::isfinite(x); }
 
@@ -89,6 +92,17 @@ CommandResult servo_set_q_biquads(Servo& s, const BiquadCascade& q) {
       if (!finite(v)) return CommandResult::kNotFinite;
     // Poles strictly inside the unit circle, decided in delta form (biquad_is_stable).
     if (!biquad_is_stable(b)) return CommandResult::kOutOfRange;
+  }
+  // A bounded gain too: stable poles with huge coefficients drive the state to Inf within a few
+  // ticks. |Q(e^{jwT})| on a log grid from 1e-4 of Nyquist to Nyquist (and DC), at most
+  // kMaxQPeakGain (config time: not the tick's work).
+  const double rate = static_cast<double>(s.config.rate_Hz);
+  const double nyquist_rad_s = kPi * rate;
+  for (int k = -1; k < kQGainGridPoints; ++k) {
+    const double w =
+        k < 0 ? 0.0 : nyquist_rad_s * std::pow(1.0e-4, 1.0 - k / (kQGainGridPoints - 1.0));
+    if (!(std::abs(biquad_cascade_response(q, w, rate)) <= kMaxQPeakGain))
+      return CommandResult::kOutOfRange;
   }
   s.q_filter = q;
   s.q_state = BiquadState{};

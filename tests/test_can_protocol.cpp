@@ -260,6 +260,12 @@ TEST(CanProtocol, ParametersAreReadAndWrittenWithAnAcknowledge) {
   rig.send(0x181, {0xE7, 0x03});  // index 999
   ack_value(rig, 999, status);
   EXPECT_EQ(status, static_cast<int>(ParamStatus::kUnknownIndex));
+  // A NaN value (as the doc says): PARAM_ACK status 2 with the value in force, no ERROR frame.
+  const auto nan = f32(std::nanf(""));
+  rig.send(0x1C1, {0, 0, nan[0], nan[1], nan[2], nan[3]});  // pid.kp = NaN
+  EXPECT_FLOAT_EQ(ack_value(rig, 0, status), 30.0f);
+  EXPECT_EQ(status, static_cast<int>(ParamStatus::kBadValue));
+  EXPECT_FLOAT_EQ(rig.joint.servo.config.pid.kp, 30.0f);
 }
 
 // Issue 10's frames: the heartbeat rate to 0.001 Hz and back to 10 Hz; the heartbeat must come at
@@ -288,6 +294,35 @@ TEST(CanProtocol, RatesBeyondTheBusAreRefused) {
             ParamStatus::kOk);
   EXPECT_EQ(joint_node_write_param(rig.node, rig.joint.servo, Param::kTelemetryRate, 250.0f),
             ParamStatus::kBadValue);
+}
+
+// Issue 10's frames: finite but huge coefficients (3e38) on stable poles drove the state to NaN.
+// Each coefficient is now refused (|value| <= kMaxQCoefficient), and a cascade within those
+// ranges whose gain peaks above kMaxQPeakGain (here b0 = 1, B1 = B2 = 1e5 over 1 + A1 d^-1 +
+// A2 d^-2 with A1 = 1, A2 = 0.5: the DC gain B2/A2 alone is 2e5) is refused at the commit.
+TEST(CanProtocol, AQWithAHugeGainIsRefused) {
+  Rig rig;
+  rig.drain();
+  int status = -1;
+  rig.send(0x1C1, {0x15, 0x00, 0xE6, 0xB1, 0x61, 0x7F});  // q.section[0].B1 = 3e38
+  ack_value(rig, 0x15, status);
+  EXPECT_EQ(status, static_cast<int>(ParamStatus::kBadValue));
+  for (const auto& [param, value] :
+       std::vector<std::pair<Param, float>>{{q_coefficient_param(0, QCoefficient::kB0), 1.0f},
+                                            {q_coefficient_param(0, QCoefficient::kB1), 1.0e5f},
+                                            {q_coefficient_param(0, QCoefficient::kB2), 1.0e5f},
+                                            {q_coefficient_param(0, QCoefficient::kA1), 1.0f},
+                                            {q_coefficient_param(0, QCoefficient::kA2), 0.5f},
+                                            {Param::kQGain, 1.0f},
+                                            {Param::kQCount, 1.0f}})
+    ASSERT_EQ(joint_node_write_param(rig.node, rig.joint.servo, param, value), ParamStatus::kOk);
+  const BiquadCascade before = rig.joint.servo.q_filter;
+  EXPECT_EQ(joint_node_write_param(rig.node, rig.joint.servo, Param::kQCommit, 1.0f),
+            ParamStatus::kBadValue);
+  EXPECT_EQ(rig.joint.servo.q_filter.count, before.count);  // the Q in force stays
+  rig.tick(1000);
+  EXPECT_EQ(rig.joint.servo.faults, 0);
+  EXPECT_TRUE(std::isfinite(rig.joint.servo.theta_rad));
 }
 
 TEST(CanProtocol, QBiquadsAreWrittenThenCommittedOnlyIfStable) {

@@ -168,16 +168,20 @@ std::vector<Row> rows() {
        [](Rig& r) { r.joint.motor.injected_status.lost = false; }, false},
       {"robot bus bus-off", Fault::kBusOff, 1, [](Rig& r) { r.port->set_bus_off(true); },
        [](Rig& r) { r.port->set_bus_off(false); }, false, false},
-      {"Q blown up (finite huge coefficients)", Fault::kNotFinite, 50,
+      // A filter whose state blew up (the commit refuses a Q with a huge gain, so the state is
+      // corrupted directly, as a memory fault or an overflow elsewhere would): the NaN reaches
+      // tau_Md within the tick and must not reach the motor.
+      {"Q state blown up (NaN in a section's state)", Fault::kNotFinite, 1,
        [](Rig& r) {
-         BiquadCascade q = r.joint.servo.q_filter;
+         BiquadCascade q;  // a first-order low-pass at ~160 Hz: 1 / (1 + A1 d^-1), unit DC gain
          q.count = 1;
          q.gain = 1.0f;
-         q.section[0] = {1.0f, 3.0e38f, 3.0e38f, 1.0f, 0.5f};  // issue 10's frames: stable poles
+         q.section[0] = {0.1f, 0.1f, 0.0f, 0.1f, 0.0f};
          ASSERT_EQ(servo_set_q_biquads(r.joint.servo, q), CommandResult::kOk);
+         r.joint.servo.q_state.s1[0] = std::numeric_limits<float>::quiet_NaN();
        },
        [](Rig& r) { ASSERT_EQ(servo_set_q_biquads(r.joint.servo, r.good_q), CommandResult::kOk); },
-       false},
+       true},  // the state is reset by CLEAR_FAULTS: the cause does not remain
   };
 }
 

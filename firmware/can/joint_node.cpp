@@ -40,9 +40,12 @@ void ack(JointNode& node, hal::CanBus& bus, Param param, ParamStatus status, flo
   send(node, bus, out);
 }
 
-// Every field finite and in range, else the reason.
-bool check_fields(const FrameSpec& spec, const std::uint8_t* data, ErrorReason& reason) {
+// Every field finite and in range, else the reason; `unchecked` (or -1) is a field checked by
+// its handler instead.
+bool check_fields(const FrameSpec& spec, const std::uint8_t* data, ErrorReason& reason,
+                  int unchecked) {
   for (int i = 0; i < spec.field_count; ++i) {
+    if (i == unchecked) continue;
     const FieldSpec& field = spec.fields[i];
     const float v = decode_field(field, data);
     if (!std::isfinite(v)) {
@@ -101,7 +104,11 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
     return reject(node, bus, ErrorReason::kUnknownFunction, function);
   if (frame.dlc != spec->length) return reject(node, bus, ErrorReason::kLength, function);
   ErrorReason reason{};
-  if (!check_fields(*spec, frame.data, reason)) return reject(node, bus, reason, function);
+  // PARAM_WRITE's value is checked against the parameter's own range (joint_node_write_param):
+  // a NaN or an out-of-range value gets PARAM_ACK status "bad value", so the request is answered.
+  const int unchecked = static_cast<Function>(function) == Function::kParamWrite ? 1 : -1;
+  if (!check_fields(*spec, frame.data, reason, unchecked))
+    return reject(node, bus, reason, function);
 
   const std::uint8_t* d = frame.data;
   CommandResult result = CommandResult::kOk;

@@ -107,11 +107,14 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
   if (spec == nullptr) return ParamStatus::kUnknownIndex;
   if (!spec->writable) return ParamStatus::kReadOnly;
   if (!std::isfinite(value)) return ParamStatus::kBadValue;
+  QCoefficientAt at;
+  const bool coefficient = find_q_coefficient(p, at);
+  if (coefficient ? std::fabs(value) > kMaxQCoefficient : (value < spec->min || value > spec->max))
+    return ParamStatus::kBadValue;  // outside the table's range
   const auto configured = [&](const ServoConfig& c) {
     return servo_configure(servo, c).ok ? ParamStatus::kOk : ParamStatus::kBadValue;
   };
-  QCoefficientAt at;
-  if (find_q_coefficient(p, at)) {
+  if (coefficient) {
     *q_coefficient(node.pending_q, at) = value;
     return ParamStatus::kOk;
   }

@@ -77,39 +77,45 @@ constexpr bool is_q_coefficient(Param p) {
   return find_q_coefficient(p, at);
 }
 
+// A parameter of the robot bus. A write outside [min, max] (or a NaN) is refused with
+// ParamStatus::kBadValue and changes nothing; the servo's own validation then applies too.
 struct ParamSpec {
   Param param;
   const char* name;
   const char* unit;
   bool writable;
+  float min = 0.0f, max = 0.0f;  // the accepted range of a write (writable parameters)
 };
 
 // clang-format off
 inline constexpr ParamSpec kParams[] = {
-  {Param::kPidKp, "pid.kp", "N·m/rad", true},
-  {Param::kPidKi, "pid.ki", "N·m/(rad s)", true},
-  {Param::kPidKd, "pid.kd", "N·m s/rad", true},
-  {Param::kPidOutputLimit, "pid.output_limit_Nm", "N·m", true},
-  {Param::kPidIntegratorLimit, "pid.integrator_limit_Nm", "N·m", true},
-  {Param::kTorqueLimit, "limits.torque_limit_Nm", "N·m", true},
-  {Param::kSlewLimit, "limits.slew_limit_Nm_per_s", "N·m/s", true},
-  {Param::kWatchdogTimeout, "supervisor.watchdog_timeout_s", "s", true},
-  {Param::kSafeReaction, "supervisor.safe_reaction", "0 torque off, 1 damped hold", true},
-  {Param::kDampedHoldKd, "supervisor.damped_hold_kd", "N·m s/rad", true},
-  {Param::kTelemetryRate, "telemetry_rate_Hz", "Hz", true},
-  {Param::kHeartbeatRate, "heartbeat_rate_Hz", "Hz", true},
-  {Param::kSensorGain, "calibration.sensor_gain_Nm_per_V", "N·m/V", true},
+  {Param::kPidKp, "pid.kp", "N·m/rad", true, 0.0f, 1.0e4f},
+  {Param::kPidKi, "pid.ki", "N·m/(rad s)", true, 0.0f, 1.0e5f},
+  {Param::kPidKd, "pid.kd", "N·m s/rad", true, 0.0f, 1.0e3f},
+  {Param::kPidOutputLimit, "pid.output_limit_Nm", "N·m", true, 0.01f, 1.0e3f},
+  {Param::kPidIntegratorLimit, "pid.integrator_limit_Nm", "N·m", true, 0.0f, 1.0e3f},
+  {Param::kTorqueLimit, "limits.torque_limit_Nm", "N·m", true, 0.01f, 1.0e3f},
+  {Param::kSlewLimit, "limits.slew_limit_Nm_per_s", "N·m/s", true, 1.0f, 1.0e7f},
+  {Param::kWatchdogTimeout, "supervisor.watchdog_timeout_s", "s", true, 0.0f, 60.0f},
+  {Param::kSafeReaction, "supervisor.safe_reaction", "0 torque off, 1 damped hold", true, 0.0f, 1.0f},
+  {Param::kDampedHoldKd, "supervisor.damped_hold_kd", "N·m s/rad", true, 0.0f, 1.0e3f},
+  {Param::kTelemetryRate, "telemetry_rate_Hz", "Hz", true, 0.0f, 1.0e3f},
+  {Param::kHeartbeatRate, "heartbeat_rate_Hz", "Hz", true, 0.0f, 1.0e3f},
+  {Param::kSensorGain, "calibration.sensor_gain_Nm_per_V", "N·m/V", true, 0.01f, 1.0e4f},
   {Param::kSensorOffset, "calibration.sensor_offset_Nm", "N·m", false},
   {Param::kServoRate, "servo.rate_Hz", "Hz", false},
   {Param::kNodeId, "node_id", "", false},
   {Param::kFramesAccepted, "node.frames_accepted", "frames", false},
   {Param::kFramesRejected, "node.frames_rejected", "frames", false},
   {Param::kFramesOtherNodes, "node.frames_other_nodes", "frames", false},
-  {Param::kQGain, "q.gain", "", true},
-  {Param::kQCount, "q.count", "sections", true},
-  {Param::kQCommit, "q.commit", "write 1", true},
+  {Param::kQGain, "q.gain", "", true, -100.0f, 100.0f},
+  {Param::kQCount, "q.count", "sections", true, 0.0f, 4.0f},
+  {Param::kQCommit, "q.commit", "write 1", true, 1.0f, 1.0f},
 };
 // clang-format on
+// The Q coefficients (q_coefficient_param) accept [-kMaxQCoefficient, kMaxQCoefficient]; the
+// commit then checks the cascade's stability and peak gain (servo_set_q_biquads).
+inline constexpr float kMaxQCoefficient = 1.0e6f;
 
 inline constexpr int kParamCount = static_cast<int>(sizeof(kParams) / sizeof(kParams[0]));
 

@@ -183,10 +183,15 @@ std::string markdown_fault_table() {
 
 std::string markdown_param_table() {
   std::ostringstream out;
-  out << "| index | name | unit | writable |\n| --- | --- | --- | --- |\n";
-  for (const ParamSpec& p : kParams)
-    out << "| " << index_of(p.param) << " | " << p.name << " | " << p.unit << " | "
-        << (p.writable ? "yes" : "no") << " |\n";
+  out << "| index | name | unit | writable, range |\n| --- | --- | --- | --- |\n";
+  for (const ParamSpec& p : kParams) {
+    out << "| " << index_of(p.param) << " | " << p.name << " | " << p.unit << " | ";
+    if (p.writable)
+      out << "yes, " << p.min << " .. " << p.max;
+    else
+      out << "no";
+    out << " |\n";
+  }
   // The Q-coefficient rows, by the layout of q_coefficient_param().
   const int base = index_of(q_coefficient_param(0, QCoefficient::kB0));
   const int per_section = index_of(q_coefficient_param(1, QCoefficient::kB0)) - base;
@@ -194,7 +199,8 @@ std::string markdown_param_table() {
   for (int c = 0; c < kQCoefficientsPerSection; ++c)
     out << (c ? "," : "") << to_string(static_cast<QCoefficient>(c));
   out << "} delta form (s = 0.." << kMaxBiquads - 1 << ", c = 0.." << kQCoefficientsPerSection - 1
-      << "), pending until " << to_string(Param::kQCommit) << " | | yes |\n";
+      << "), pending until " << to_string(Param::kQCommit)
+      << " | | yes, |value| <= " << kMaxQCoefficient << " |\n";
   return out.str();
 }
 
