@@ -167,8 +167,15 @@ std::string yaml_key_of_servo_key(const std::string& key) {
 RigConfig default_rig_config() { return RigConfig{}; }
 
 std::uint32_t drive_cycle_ticks(const RigConfig& rig) {
-  return static_cast<std::uint32_t>(
-      std::lround(static_cast<double>(rig.servo.rate_Hz) / rig.drive_rate_Hz));
+  const double servo_rate = static_cast<double>(rig.servo.rate_Hz);
+  if (rig.drive_rate_Hz > 0.0)
+    return static_cast<std::uint32_t>(std::lround(servo_rate / rig.drive_rate_Hz));
+  for (std::uint32_t n = 1; n < 1000; ++n) {  // the fewest ticks per cycle that fit the bus
+    if (cia402::drive_cycle_bus_load(servo_rate / n, rig.drive_bitrate_bps).load <=
+        can::kMaxBusLoad)
+      return n;
+  }
+  return 1000;
 }
 
 void check_rig_config(const RigConfig& c) {
@@ -183,10 +190,15 @@ void check_rig_config(const RigConfig& c) {
         c.drive_bitrate_bps <= 1.0e6))
     fail("drive.bitrate_bps", "must be 10 kbit/s .. 1 Mbit/s (classic CAN)");
   const double servo_rate = static_cast<double>(c.servo.rate_Hz);
-  const double ticks = servo_rate / c.drive_rate_Hz;
-  if (!(std::isfinite(c.drive_rate_Hz) && c.drive_rate_Hz > 0.0 && ticks >= 1.0 &&
-        std::fabs(ticks - std::round(ticks)) < 1e-9 * ticks))
-    fail("drive.rate_Hz", "must divide the servo rate (" + std::to_string(servo_rate) + " Hz)");
+  if (c.drive_rate_Hz != 0.0) {  // 0: automatic, drive_cycle_ticks() picks one that fits
+    const double ticks = servo_rate / c.drive_rate_Hz;
+    if (!(std::isfinite(c.drive_rate_Hz) && c.drive_rate_Hz > 0.0 && ticks >= 1.0 &&
+          std::fabs(ticks - std::round(ticks)) < 1e-9 * ticks)) {
+      std::ostringstream why;
+      why << "must divide the servo rate (" << servo_rate << " Hz), or 0 for the fastest that fits";
+      fail("drive.rate_Hz", why.str());
+    }
+  }
   const can::BusLoad load = cia402::drive_cycle_bus_load(c.drive_rate_Hz, c.drive_bitrate_bps);
   if (load.load > can::kMaxBusLoad) {
     std::ostringstream why;

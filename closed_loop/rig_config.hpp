@@ -23,11 +23,13 @@ struct RigConfig {
   double dynamometer_inertia_kgm2 = 0.05;
   // The motor drive on the drive bus (jointd --drive canopen:IFACE, the board's CAN2): its cycle
   // (SYNC + PDOs, a divisor of the servo rate; the drive holds its torque in between) and the
-  // bus's bitrate. The check refuses a cycle above 80 % of the bus (cia402 bus load).
-  double drive_rate_Hz = 2000.0;
+  // bus's bitrate. The check refuses a cycle above 80 % of the bus (cia402 bus load). 0: the
+  // fastest divisor of the servo rate that fits (10 kHz servo: 2 kHz; 1 kHz servo: 1 kHz).
+  double drive_rate_Hz = 0.0;
   double drive_bitrate_bps = 1.0e6;
 };
-// Servo ticks per drive cycle (servo rate / drive rate).
+// Servo ticks per drive cycle (servo rate / drive rate; for drive_rate_Hz 0 the fewest within
+// 80 % of the bus).
 std::uint32_t drive_cycle_ticks(const RigConfig& rig);
 
 RigConfig default_rig_config();

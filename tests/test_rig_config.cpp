@@ -110,7 +110,9 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
       message("drive: {rate_Hz: 2000, bitrate_bps: 500000}").find("at most 1052 Hz fits 80 %"),
       std::string::npos);
   EXPECT_EQ(drive_cycle_ticks(parse("drive: {rate_Hz: 1000}")), 10u);
-  EXPECT_EQ(drive_cycle_ticks(default_rig_config()), 5u);  // 2 kHz: 76 % of 1 Mbit/s
+  EXPECT_EQ(drive_cycle_ticks(default_rig_config()), 5u);  // automatic: 2 kHz, 76 % of 1 Mbit/s
+  EXPECT_EQ(drive_cycle_ticks(parse("servo: {rate_Hz: 1000}")), 1u);         // 1 kHz: 38 %
+  EXPECT_EQ(drive_cycle_ticks(parse("drive: {bitrate_bps: 500000}")), 10u);  // 1 kHz: 76 %
 }
 
 TEST(RigConfig, CorruptYamlIsAnError) {
