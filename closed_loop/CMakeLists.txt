@@ -2,9 +2,9 @@
 #   jtf_closed_loop         the YAML rig (plant + servo), SimJoint, the chapter's experiments
 #   jtf_closed_loop_cia402  the simulated CiA 402 drive on a CAN bus, acting on the plant
 #   jtf_closed_loop_linux   jointd's wiring: the sim HAL or the CiA 402 master over SocketCAN
-add_library(jtf_closed_loop STATIC rig_config.cpp sim_joint.cpp experiments.cpp)
+add_library(jtf_closed_loop STATIC rig_config.cpp saved_config.cpp sim_joint.cpp experiments.cpp)
 target_include_directories(jtf_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jtf_closed_loop PUBLIC jtf_firmware jtf_cia402 jtf_hal_sim jtf_sim jtf_yaml
+target_link_libraries(jtf_closed_loop PUBLIC jtf_can jtf_firmware jtf_cia402 jtf_hal_sim jtf_sim jtf_yaml
                       PRIVATE jtf_host_flags)
 
 add_library(jtf_closed_loop_cia402 STATIC

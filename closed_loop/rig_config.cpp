@@ -12,6 +12,7 @@
 #include "common/yaml_section.hpp"
 #include "firmware/cia402/cia402_master.hpp"
 #include "firmware/config_check.hpp"
+#include "firmware/servo.hpp"
 
 namespace jtf::closed_loop {
 namespace {
@@ -143,6 +144,31 @@ void read_servo(const Section& s, ServoConfig& c) {
   s.finish();
 }
 
+// q_biquads: {gain: g, sections: [[b0, B1, B2, A1, A2], ...]} (delta form, as over CAN).
+void read_q_biquads(const Section& s, RigConfig& c) {
+  BiquadCascade q;
+  s.read("gain", q.gain);
+  if (s.has("sections")) {
+    const YAML::Node list = s.node("sections");
+    if (!list.IsSequence() || list.size() > static_cast<std::size_t>(kMaxBiquads))
+      fail(s.path("sections"), "must be a list of at most " + std::to_string(kMaxBiquads) +
+                                   " sections [b0, B1, B2, A1, A2]");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::vector<double> v = yaml::numbers(list[i], s.path("sections"), 5);
+      Biquad& b = q.section[i];
+      float* const fields[5] = {&b.b0, &b.B1, &b.B2, &b.A1, &b.A2};
+      for (int k = 0; k < 5; ++k) *fields[k] = static_cast<float>(v[static_cast<std::size_t>(k)]);
+    }
+    q.count = static_cast<int>(list.size());
+  }
+  s.finish();
+  Servo probe;  // the commit's own checks (stability, peak gain) at the configured rate
+  if (!servo_init(probe, c.servo).ok || servo_set_q_biquads(probe, q) != CommandResult::kOk)
+    fail(s.path("sections"), "not a stable Q of bounded gain (the q.commit checks)");
+  c.q_biquads = q;
+  c.has_q_biquads = true;
+}
+
 // The firmware names keys relative to ServoConfig; give them their place in the YAML file.
 std::string yaml_key_of_servo_key(const std::string& key) {
   static const char* const kSensorKeys[][2] = {
@@ -244,6 +270,13 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
     l.read("axial_offset_m", c.plant.load.axial_offset_m);
     l.finish();
   }
+  if (top.has("node")) {
+    const Section n(top.node("node"), "node");
+    n.read("telemetry_rate_Hz", c.telemetry_rate_Hz);
+    n.read("heartbeat_rate_Hz", c.heartbeat_rate_Hz);
+    n.finish();
+  }
+  if (top.has("q_biquads")) read_q_biquads(Section(top.node("q_biquads"), "q_biquads"), c);
   if (top.has("drive")) {
     const Section d(top.node("drive"), "drive");
     d.read("rate_Hz", c.drive_rate_Hz);
@@ -293,6 +326,10 @@ RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base) 
   c.servo.sensor.adc_full_scale_V = static_cast<float>(c.plant.sensor.adc_full_scale_V);
   c.servo.encoder.counts_per_rev = c.plant.encoder_counts_per_rev;
   check_rig_config(c);
+  if (!(c.telemetry_rate_Hz >= 0.0f && c.telemetry_rate_Hz <= 1000.0f))
+    fail("node.telemetry_rate_Hz", "must be 0 (off) .. 1000 Hz");
+  if (!(c.heartbeat_rate_Hz >= 0.0f && c.heartbeat_rate_Hz <= 1000.0f))
+    fail("node.heartbeat_rate_Hz", "must be 0 (off) .. 1000 Hz");
   return c;
 }
 

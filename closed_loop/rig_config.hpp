@@ -27,6 +27,12 @@ struct RigConfig {
   // fastest divisor of the servo rate that fits (10 kHz servo: 2 kHz; 1 kHz servo: 1 kHz).
   double drive_rate_Hz = 0.0;
   double drive_bitrate_bps = 1.0e6;
+  // The robot-bus node's rates (jointd), and Q biquads committed over CAN (q.commit), which a
+  // saved configuration carries and which then replace the Q designed from q_filter.
+  float telemetry_rate_Hz = 100.0f;
+  float heartbeat_rate_Hz = 10.0f;
+  bool has_q_biquads = false;
+  BiquadCascade q_biquads;
 };
 // Servo ticks per drive cycle (servo rate / drive rate; for drive_rate_Hz 0 the fewest within
 // 80 % of the bus).

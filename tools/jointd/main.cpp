@@ -15,6 +15,7 @@
 
 #include "closed_loop/linux/drive.hpp"
 #include "closed_loop/rig_config.hpp"
+#include "closed_loop/saved_config.hpp"
 #include "closed_loop/sim_joint.hpp"
 #include "firmware/can/joint_node.hpp"
 #include "firmware/supervisor.hpp"
@@ -31,36 +32,12 @@ struct SaveTarget {
   std::string path;
 };
 
-// A float as the shortest text that reads back as the same float (std::to_chars).
-std::string text(float v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
-
-// SAVE_CONFIG: the servo's tunable parameters as a YAML fragment jointd --config reads back,
-// written atomically (a kill or a power cut during the save leaves the old file or the new one).
-bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNode&) {
+// SAVE_CONFIG: closed_loop/saved_config (every parameter, the rates, the Q in force) written
+// atomically (a kill or a power cut during the save leaves the old file or the new one).
+bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNode& node) {
   const auto* target = static_cast<const SaveTarget*>(context);
-  std::ostringstream out;
-  const jtf::ServoConfig& c = servo.config;
-  out << "servo:\n  pid: {kp: " << text(c.pid.kp) << ", ki: " << text(c.pid.ki)
-      << ", kd: " << text(c.pid.kd) << ", output_limit_Nm: " << text(c.pid.output_limit_Nm)
-      << ", integrator_limit_Nm: " << text(c.pid.integrator_limit_Nm) << "}\n"
-      << "  limits: {torque_limit_Nm: " << text(c.limits.torque_limit_Nm)
-      << ", slew_limit_Nm_per_s: " << text(c.limits.slew_limit_Nm_per_s)
-      << ", position_min_rad: " << text(c.limits.position_min_rad)
-      << ", position_max_rad: " << text(c.limits.position_max_rad)
-      << ", position_margin_rad: " << text(c.limits.position_margin_rad)
-      << ", max_velocity_rad_s: " << text(c.limits.max_velocity_rad_s)
-      << ", max_encoder_step_rad: " << text(c.limits.max_encoder_step_rad) << "}\n"
-      << "  supervisor: {safe_reaction: "
-      << (c.supervisor.safe_reaction == jtf::SafeReaction::kDampedHold ? "damped_hold"
-                                                                       : "torque_off")
-      << ", damped_hold_kd: " << text(c.supervisor.damped_hold_kd)
-      << ", watchdog_timeout_s: " << text(c.supervisor.watchdog_timeout_s) << "}\n"
-      << "  calibration: {sensor_gain_Nm_per_V: " << text(c.sensor.sensor_gain_Nm_per_V) << "}\n";
-  const std::string error = jtf::tools::write_file_atomically(target->path, out.str());
+  const std::string error = jtf::tools::write_file_atomically(
+      target->path, jtf::closed_loop::saved_config_yaml(servo, node));
   if (!error.empty()) std::cerr << "jointd: SAVE_CONFIG: " << error << "\n";
   return error.empty();
 }
@@ -122,6 +99,7 @@ int main(int argc, char** argv) {
   }
   jtf::can::JointNode node;
   jtf::can::joint_node_init(node, static_cast<std::uint8_t>(node_id), joint->servo);
+  jtf::closed_loop::apply_node_settings(rig, joint->servo, node);
   SaveTarget save_target{save_path.empty() ? "jointd-" + std::to_string(node_id) + ".yaml"
                                            : save_path};
   node.save_config = save_config;
