@@ -1,6 +1,7 @@
 #include "common/yaml_section.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -24,6 +25,18 @@ YAML::Node parse(const std::string& text, const std::string& where) {
 }
 
 std::string read_file(const std::string& path) {
+  // A regular file of bounded size only: a directory, /dev/zero or a FIFO would be read forever
+  // (or not at all), a huge file would fill the memory.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) fail(path, "cannot open");
+  if (!std::filesystem::is_regular_file(status)) fail(path, "not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) fail(path, "cannot open");
+  if (size > kMaxConfigFileBytes)
+    fail(path, "larger than " + std::to_string(kMaxConfigFileBytes) +
+                   " bytes (a configuration "
+                   "file is a few kB)");
   std::ifstream in(path);
   if (!in) fail(path, "cannot open");
   std::stringstream text;

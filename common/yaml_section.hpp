@@ -25,7 +25,10 @@ namespace jtf::yaml {
 // The YAML document in `text`; `where` names it in errors ("spec: yaml: ...", or "yaml: ..."
 // when empty).
 YAML::Node parse(const std::string& text, const std::string& where);
-// The whole file; throws InputError "<path>: cannot open".
+// The largest configuration file read_file() accepts.
+inline constexpr std::uintmax_t kMaxConfigFileBytes = 1u << 20;  // 1 MiB
+// The whole file; throws InputError "<path>: cannot open", "<path>: not a regular file" (a
+// directory, /dev/zero, a FIFO) or "<path>: larger than 1048576 bytes ...".
 std::string read_file(const std::string& path);
 
 // Scalars and lists, checked: finite numbers, integers, non-empty lists of numbers.

@@ -8,6 +8,8 @@
 namespace jtf::sim {
 namespace {
 
+constexpr std::size_t kMaxActuatorOrder = 8;
+
 void require(bool ok, const std::string& key, const char* why) {
   if (!ok) throw std::invalid_argument(key + ": " + why);
 }
@@ -16,6 +18,8 @@ bool finite_nonnegative(double x) { return std::isfinite(x) && x >= 0.0; }
 
 void check_polynomial(const std::vector<double>& p, const std::string& key) {
   require(!p.empty(), key, "must have at least one coefficient");
+  require(p.size() <= kMaxActuatorOrder + 1, key,
+          "order above 8 (the sim's actuator; a degree-3000 polynomial hung the realisation)");
   for (double v : p) require(std::isfinite(v), key, "coefficients must be finite");
 }
 
@@ -62,8 +66,10 @@ void validate(const PlantConfig& c) {
   require(c.load.inertia_kgm2 >= c.load.mass_kg * c.load.com_m * c.load.com_m, "load.inertia_kgm2",
           "must be >= mass_kg * com_m^2 (a link's inertia about the axis is at least m l^2)");
   // The step before what is checked against it.
-  require(finite_positive(c.max_step_s) && c.max_step_s <= 1e-2, "sim.max_step_s",
-          "must be in (0, 0.01] s");
+  // Below 1 us the sim would crawl (1e-12 s hung it: 1e8 sub-steps per 10 kHz tick), above 10 ms
+  // the held nonlinear torques are too coarse.
+  require(std::isfinite(c.max_step_s) && c.max_step_s >= 1e-6 && c.max_step_s <= 1e-2,
+          "sim.max_step_s", "must be in [1e-6, 0.01] s");
   const DisturbanceConfig& d = c.disturbance;
   require(finite_nonnegative(d.rms_Nm), "disturbance.rms_Nm", "must be >= 0");
   require(finite_positive(d.bandwidth_Hz) && d.bandwidth_Hz < 0.25 / c.max_step_s,

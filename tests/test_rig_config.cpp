@@ -84,6 +84,11 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
   // A bad step is reported under its own key (it used to surface as disturbance.bandwidth_Hz).
   expect_error("sim: {max_step_s: 0}", "sim.max_step_s");
   expect_error("sim: {max_step_s: 1}", "sim.max_step_s");
+  expect_error("sim: {max_step_s: 1e-12}", "sim.max_step_s");  // used to hang jtf and jointd
+  // A degree-3000 actuator polynomial used to hang the realisation: order 8 at most.
+  std::string big = "actuator: {num: [1], den: [1";
+  for (int i = 0; i < 3000; ++i) big += ", 1";
+  expect_error(big + "]}", "actuator.den");
   expect_error("servo: {limits: {position_min_rad: 1, position_max_rad: 0}}",
                "servo.limits.position_min_rad");
   expect_error("servo: {limits: {max_velocity_rad_s: 0}}", "servo.limits.max_velocity_rad_s");
@@ -113,6 +118,29 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
   EXPECT_EQ(drive_cycle_ticks(default_rig_config()), 5u);  // automatic: 2 kHz, 76 % of 1 Mbit/s
   EXPECT_EQ(drive_cycle_ticks(parse("servo: {rate_Hz: 1000}")), 1u);         // 1 kHz: 38 %
   EXPECT_EQ(drive_cycle_ticks(parse("drive: {bitrate_bps: 500000}")), 10u);  // 1 kHz: 76 %
+}
+
+TEST(RigConfig, OnlyABoundedRegularFileIsRead) {
+  // /dev/zero was read forever; a directory, a FIFO likewise; a 100 MB file filled the memory.
+  for (const std::string path : {"/dev/zero", "/tmp"}) {
+    try {
+      load_rig_config(path, default_rig_config());
+      ADD_FAILURE() << path << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  const std::string huge = testing::TempDir() + "/huge_rig.yaml";
+  {
+    std::ofstream out(huge);
+    out << "# " << std::string(2u << 20, 'x') << "\n";
+  }
+  try {
+    load_rig_config(huge, default_rig_config());
+    ADD_FAILURE() << "a 2 MB file accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RigConfig, CorruptYamlIsAnError) {
