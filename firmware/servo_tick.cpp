@@ -12,6 +12,7 @@
 #include "common/constants.hpp"
 #include "firmware/faults.hpp"
 #include "firmware/servo.hpp"
+#include "firmware/supervisor.hpp"
 
 namespace jtf {
 namespace {
@@ -148,11 +149,8 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
     new_faults |= bit(Fault::kFollowingError);
   if (s.saturated_ticks >= s.constants.saturation_ticks) new_faults |= bit(Fault::kSaturation);
 
-  // Supervisor: any fault latches and disables the servo until cleared.
-  if (new_faults != 0) {
-    s.faults |= new_faults;
-    s.mode = Mode::kDisabled;
-  }
+  // Supervisor: any fault latches and disables the servo until cleared (the one latch).
+  servo_report_faults(s, new_faults);
   const bool ready = torque_sensor_zeroed(s.sensor);
 
   // 4. Q(s) tau_J: the torque feedforward of eq. 26. The filter runs every tick once the
@@ -227,8 +225,7 @@ float servo_tick_on(Servo& s, const TickInputs& in) {
   // infinite Q(s) tau_J would be clamped to the limit, so it is checked itself (u is finite: a
   // clamped PID of finite inputs, or a validated setpoint).
   if (!all_finite(tau_Md, s.q_feedforward_Nm)) {
-    s.faults |= bit(Fault::kNotFinite);
-    s.mode = Mode::kDisabled;
+    servo_report_faults(s, bit(Fault::kNotFinite));
     tau_Md = 0.0f;
   }
   s.tau_motor_cmd_Nm = tau_Md;

@@ -1,9 +1,8 @@
-// The supervisor's door for faults detected outside the servo tick: by a backend's drivers (the
-// board's encoder integrity checks, the bridge ADC's data-ready) or by what runs the tick (an
-// overrun of the board's tick timer or of a loop runner). A reported fault latches like the
-// tick's own (faults.hpp) and disables the servo at once, so the tick that follows commands the
-// safe reaction; servo_clear_faults() clears it, and the runner reports it again while the cause
-// is still there.
+// The supervisor's latch: the tick latches its own faults through it, and so does whatever detects
+// a fault outside the tick (an overrun of the board's tick timer or of a loop runner, the node's
+// bus-off). A fault latches (faults.hpp) and disables the servo at once, so the tick commands the
+// safe reaction from then on; servo_clear_faults() clears it, and the runner reports it again while
+// the cause is still there.
 #pragma once
 #include "firmware/faults.hpp"
 #include "firmware/servo.hpp"

@@ -6,12 +6,9 @@
 //          [--save-path FILE]
 #include <CLI/CLI.hpp>
 
-#include <charconv>
 #include <csignal>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "closed_loop/linux/drive.hpp"
 #include "closed_loop/rig_config.hpp"
