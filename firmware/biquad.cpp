@@ -136,8 +136,13 @@ void biquad_cascade_settle(const BiquadCascade& filter, BiquadState& state, floa
     // Constant y: the s2 update gives B2 x = A2 y (first order: s2 = 0), the s1 update
     // s2 = A1 y - B1 x, and the output s1 = y - b0 x.
     const double output = section_gain_at_dc(q) * input;
-    state.s1[i] = static_cast<float>(output - d(q.b0) * input);
-    state.s2[i] = is_first_order(q) ? 0.0f : static_cast<float>(d(q.A1) * output - d(q.B1) * input);
+    // Each accumulator is the double fixed point rounded to float, its carry the rounding.
+    const double s1 = output - d(q.b0) * input;
+    const double s2 = is_first_order(q) ? 0.0 : d(q.A1) * output - d(q.B1) * input;
+    state.s1[i] = static_cast<float>(s1);
+    state.c1[i] = static_cast<float>(s1 - d(state.s1[i]));
+    state.s2[i] = static_cast<float>(s2);
+    state.c2[i] = static_cast<float>(s2 - d(state.s2[i]));
     input = output;
   }
 }

@@ -54,11 +54,28 @@ struct BiquadCascade {
   float gain = 0.0f;
 };
 
-// The two accumulator states of each section (delta form, see Biquad).
+// The two accumulator states of each section (delta form, see Biquad), each with its
+// compensation: c1, c2 hold what a float accumulator could not take of its last increment
+// (Kahan's compensated summation), so s + c is the accumulator to ~ u^2 of its size. Without
+// them an increment A2 (y* - y) below half an ulp of s2 is lost: a slow section then stops
+// short of its fixed point by ~ u A1 / A2 (the dead band, 1.7e-3 of the DC gain measured for a
+// designed Q with a 0.08 rad/s pole at 10 kHz); with them it stops within a few u.
 struct BiquadState {
   float s1[kMaxBiquads] = {};
   float s2[kMaxBiquads] = {};
+  float c1[kMaxBiquads] = {};
+  float c2[kMaxBiquads] = {};
 };
+
+// acc += increment, compensated: carry holds the part of the previous increments the float
+// accumulator lost (Fast2Sum: exact when |acc| >= |increment|, which holds for an accumulator
+// near its fixed point; in a transient the carry is merely approximate).
+inline void compensated_add(float& acc, float& carry, float increment) {
+  const float corrected = increment + carry;
+  const float sum = acc + corrected;
+  carry = corrected - (sum - acc);
+  acc = sum;
+}
 
 // One sample through the cascade. Bounded: at most kMaxBiquads sections. Inline: a step of
 // the servo tick (servo_tick.cpp).
@@ -67,9 +84,11 @@ inline float biquad_cascade_step(const BiquadCascade& filter, BiquadState& state
   const int count = std::clamp(filter.count, 0, kMaxBiquads);
   for (int i = 0; i < count; ++i) {  // delta form, transposed
     const Biquad& q = filter.section[i];
-    const float y = q.b0 * signal + state.s1[i];
-    state.s1[i] += q.B1 * signal - q.A1 * y + state.s2[i];  // uses s2 before its update
-    state.s2[i] += q.B2 * signal - q.A2 * y;
+    const float y = q.b0 * signal + state.s1[i] + state.c1[i];  // s1 with its carry
+    // s1 += B1 x - A1 y + s2 (s2 before its update, with its carry); s2 += B2 x - A2 y.
+    compensated_add(state.s1[i], state.c1[i],
+                    (q.B1 * signal - q.A1 * y + state.s2[i]) + state.c2[i]);
+    compensated_add(state.s2[i], state.c2[i], q.B2 * signal - q.A2 * y);
     signal = y;
   }
   return filter.gain * signal;  // gain at the output

@@ -175,7 +175,8 @@ void servo_clear_faults(Servo& s) {
   // A latched fault has already disabled the servo; a healthy one keeps running. A filter state
   // that went non-finite restarts from zero (it would never recover by itself).
   for (int i = 0; i < kMaxBiquads; ++i) {
-    if (!finite(s.q_state.s1[i]) || !finite(s.q_state.s2[i])) {
+    const BiquadState& q = s.q_state;
+    if (!finite(q.s1[i]) || !finite(q.s2[i]) || !finite(q.c1[i]) || !finite(q.c2[i])) {
       s.q_state = BiquadState{};
       s.q_feedforward_Nm = 0.0f;
       break;

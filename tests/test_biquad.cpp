@@ -19,9 +19,11 @@
 //    design itself (roots, evaluation; measured below 1e-12). Unlike the old z form (float a1, a2
 //    could hold the DC denominator 1 + a1 + a2 ~ (w T)^2 only to 2^-25 absolute), cond_i stays
 //    O(1 / zeta) for poles near z = 1, so slow poles at 10 kHz are now as exact as fast ones.
-//  * The runtime recursion (float states, accumulators s += increment) adds a dead band for a
-//    constant input: an accumulator s stops moving once its increment is below half its ulp;
-//    see dead_band_bound().
+//  * The runtime recursion (float states, accumulators s += increment). Plain float
+//    accumulators have a dead band for a constant input: s stops moving once its increment is
+//    below half its ulp (uncompensated_dead_band() below, for the old runtime). The runtime's
+//    accumulators are compensated (Kahan), so what remains is the rounding of each sample's
+//    increments and output: see compensated_bound().
 #include <cmath>
 #include <complex>
 #include <cstring>
@@ -125,32 +127,70 @@ double float_bound(const BiquadCascade& q, double w, double rate_Hz,
   return 1.01 * kU * sum + 1e-9;
 }
 
-// Distance from |v| to the next float up: at least the ulp that rounds an update of v.
-double ulp(float v) {
-  const float a = std::fabs(v);
-  return dbl(std::nextafter(a, std::numeric_limits<float>::infinity()) - a);
-}
-
-// Bound on the relative output error of a cascade whose state is FROZEN under a constant input
-// x (the state no longer changes from one sample to the next; the test checks that). In a
-// frozen second-order section s2 is unchanged, so its increment B2 x_i - A2 y_i, computed in
-// float (each product within u), rounded back to s2: |B2 x_i - A2 y_i| <= ulp(s2) / 2 +
-// u (|B2 x_i| + |A2 y_i|), i.e. y_i is within ulp(s2) / (2 A2) + 2 u |y_i| of its fixed point
-// (B2 / A2) x_i. A first-order section likewise within ulp(s1) / (2 A1) + 2 u |y_i| of
-// (B1 / A1) x_i. The relative errors add along the cascade (each y_i is the next input), plus
-// the gain's rounding and the output product: 2 u. (1.01 covers second-order terms.)
-double dead_band_bound(const BiquadCascade& q, const BiquadState& state, float x) {
+// Bound on the relative output error, for a constant input x, of the runtime once its
+// transient has decayed (evaluated on the state at the end of a long run). The compensated
+// accumulators (s + c) integrate each sample's float increment exactly up to the carry's own
+// rounding, so what remains per section i (input x_i, output y_i) are the roundings of one
+// sample, each <= u of the terms summed:
+//  * the increment that fixes the DC output: B2 x_i - A2 y_i (first order: B1 x_i - A1 y_i),
+//    whose error e moves the fixed point by e / A2 (resp. e / A1): 2 u (|B2 x_i| + |A2 y_i|) / A2;
+//  * the other increment's (B1 x_i - A1 y_i + s2 + c2) rounding, which has zero DC gain to y but
+//    jitters it through d / (d^2 + A1 d + A2), at most 1 / A1: u (|B1 x_i| + |A1 y_i| + 2 |s2|) /
+//    A1;
+//  * the output y = b0 x_i + s1 + c1 itself: u (|b0 x_i| + |s1| + |y_i|).
+// The relative errors add along the cascade (each y_i is the next input), plus the gain's rounding
+// and the output product: 2 u. The factor 1.5 covers the l1 norm of a section's response over its
+// DC gain (the reference sections are well damped) and second-order terms.
+double compensated_bound(const BiquadCascade& q, const BiquadState& state, float x) {
   double bound = 2.0 * kU;
   float input = x;
   for (int i = 0; i < q.count; ++i) {
     const Biquad& b = q.section[i];
-    const float y = b.b0 * input + state.s1[i];  // the section's (frozen) output
-    const double band = first_order(b) ? ulp(state.s1[i]) / (2.0 * dbl(b.A1))
-                                       : ulp(state.s2[i]) / (2.0 * dbl(b.A2));
-    bound += band / std::abs(dbl(y)) + 2.0 * kU;
+    const float y = b.b0 * input + state.s1[i] + state.c1[i];
+    const double in = std::abs(dbl(input)), out = std::abs(dbl(y));
+    double terms = std::abs(dbl(b.b0)) * in + std::abs(dbl(state.s1[i])) + out;
+    if (first_order(b)) {
+      terms += 2.0 * (std::abs(dbl(b.B1)) * in + dbl(b.A1) * out) / dbl(b.A1);
+    } else {
+      terms += 2.0 * (std::abs(dbl(b.B2)) * in + dbl(b.A2) * out) / dbl(b.A2);
+      terms += (std::abs(dbl(b.B1)) * in + dbl(b.A1) * out + 2.0 * std::abs(dbl(state.s2[i]))) /
+               dbl(b.A1);
+    }
+    bound += kU * terms / out;
     input = y;
   }
-  return 1.01 * bound;
+  return 1.5 * bound;
+}
+
+// The runtime before compensated accumulation (plain float accumulators), kept here to show
+// what compensation buys: a slow section froze ~ u A1 / A2 off its fixed point.
+float uncompensated_step(const BiquadCascade& filter, BiquadState& state, float x) {
+  float signal = x;
+  for (int i = 0; i < filter.count; ++i) {
+    const Biquad& q = filter.section[i];
+    const float y = q.b0 * signal + state.s1[i];
+    state.s1[i] += q.B1 * signal - q.A1 * y + state.s2[i];
+    state.s2[i] += q.B2 * signal - q.A2 * y;
+    signal = y;
+  }
+  return filter.gain * signal;
+}
+
+// Steps `samples` times from rest, then returns the largest relative distance of the output
+// from `expected` over the next `window` samples; `bound` gets compensated_bound()'s largest
+// value over the window.
+double settled_error(const BiquadCascade& q, float x, double expected, int samples, int window,
+                     double& bound) {
+  BiquadState state;
+  for (int k = 0; k < samples; ++k) biquad_cascade_step(q, state, x);
+  double worst = 0.0;
+  bound = 0.0;
+  for (int k = 0; k < window; ++k) {
+    bound = std::max(bound, compensated_bound(q, state, x));
+    const double y = dbl(biquad_cascade_step(q, state, x));
+    worst = std::max(worst, std::abs(y - expected) / std::abs(expected));
+  }
+  return worst;
 }
 
 bool same(const BiquadCascade& a, const BiquadCascade& b) {
@@ -310,26 +350,23 @@ TEST(TustinDesign, SixthOrderQAt10kHzMatchesContinuousWithin1e4) {
 
 TEST(BiquadCascade, SixthOrderQStepSettlesToItsDcGainAt10kHz) {
   // A unit step from rest through the float runtime for 300 s: 24 time constants of the slowest
-  // pole (0.081 rad/s), so the transient is below e^-24 = 4e-11 of its size. What remains is the
-  // accumulators' dead band, bounded from the frozen state by dead_band_bound(): the increment
-  // A2 (y* - y) of an accumulator s2 ~ A1 y is resolved only to ulp(s2) / 2, i.e. about
-  // u (A1 / A2) ~ u / (p_slow T) = 7e-3 relative for the slow section, and as much for the
-  // section whose fast zero makes |s2| ~ 1.4. The bound evaluates to ~ 1.3e-2 (asserted below
-  // 2e-2); measured 1.7e-3. (z form: 2.9e-1.) With settle, the same cascade starts and stays
-  // at its DC gain (tested below for the actuator).
+  // pole (0.081 rad/s), so the transient is below e^-24 = 4e-11 of its size. Then 1 s more,
+  // every sample within compensated_bound() of the DC gain, and within the 1e-4 the servo asks
+  // of Q (issue 9). The plain float accumulators of the old runtime froze in their dead band,
+  // ~ u A1 / A2 = 7e-3 relative for the slow section (measured 1.7e-3 off): shown below to miss
+  // 1e-4, so the requirement is one the runtime's structure meets, not any float recursion.
   const double rate = 10000.0;
   const ContinuousTf tf = reference_q();
   const BiquadCascade q = design_ok(tf, rate);
   const double dc = tf.num[6] / tf.den[6];
-  BiquadState state;
+  double bound = 0.0;
+  const double error = settled_error(q, 1.0f, dc, 3000000, 10000, bound);
+  EXPECT_LT(bound, 1e-4);
+  EXPECT_LT(error, bound);
+  BiquadState plain;
   float y = 0.0f;
-  for (int k = 0; k < 3000000; ++k) y = biquad_cascade_step(q, state, 1.0f);
-  const BiquadState before = state;
-  EXPECT_EQ(biquad_cascade_step(q, state, 1.0f), y);
-  ASSERT_EQ(std::memcmp(&before, &state, sizeof state), 0) << "state not frozen";
-  const double bound = dead_band_bound(q, state, 1.0f);
-  EXPECT_LT(bound, 2e-2);
-  EXPECT_NEAR(dbl(y), dc, bound * dc);
+  for (int k = 0; k < 3000000; ++k) y = uncompensated_step(q, plain, 1.0f);
+  EXPECT_GT(std::abs(dbl(y) - dc) / dc, 1e-4) << "the plain runtime met 1e-4 too";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -372,17 +409,18 @@ TEST(TustinDesign, EighthOrderButterworthStepResponseSettlesToDcGain) {
   BiquadState state;
   float y = 0.0f;
   float peak = 0.0f;
-  // Slowest section: zeta wc = 0.195 * 314 = 61 /s, so 3000 samples (3 s) is 180 time constants:
-  // the state is frozen in its dead band (A2 ~ 0.1, so ~ u per section; bound ~ 2e-6).
+  // Slowest section: zeta wc = 0.195 * 314 = 61 /s, so 3000 samples (3 s) is 180 time constants;
+  // then 1000 samples more within compensated_bound() (A2 ~ 0.1: a few u per section).
   for (int k = 0; k < 3000; ++k) {
     y = biquad_cascade_step(q, state, 1.0f);
     peak = std::fmax(peak, y);
   }
-  const BiquadState before = state;
-  biquad_cascade_step(q, state, 1.0f);
-  ASSERT_EQ(std::memcmp(&before, &state, sizeof state), 0) << "state not frozen";
-  EXPECT_LT(dead_band_bound(q, state, 1.0f), 1e-5);
-  EXPECT_NEAR(static_cast<double>(y), 1.0, dead_band_bound(q, state, 1.0f));
+  for (int k = 0; k < 1000; ++k) {
+    const double bound = compensated_bound(q, state, 1.0f);
+    ASSERT_LT(bound, 1e-5);
+    y = biquad_cascade_step(q, state, 1.0f);
+    ASSERT_NEAR(static_cast<double>(y), 1.0, bound) << "sample " << k;
+  }
   EXPECT_GT(peak, 1.05f);  // an 8th-order Butterworth overshoots its step (about 14 %) ...
   EXPECT_LT(peak, 1.25f);  // ... but boundedly
 }
@@ -640,15 +678,13 @@ TEST(BiquadCascade, SettleOnSlowPolesAtHighRate) {
     const double y = static_cast<double>(biquad_cascade_step(q, state, 1.0f));
     ASSERT_NEAR(y, expected, 1e-6 * expected) << "sample " << k;
   }
-  // From rest instead, the step ends frozen within the dead band: ulp(s2) / (2 A2) = 3.9e-5.
-  BiquadState rest;
-  float y = 0.0f;
-  for (int k = 0; k < 100000; ++k) y = biquad_cascade_step(q, rest, 1.0f);
-  const BiquadState before = rest;
-  biquad_cascade_step(q, rest, 1.0f);
-  ASSERT_EQ(std::memcmp(&before, &rest, sizeof rest), 0) << "state not frozen";
-  EXPECT_LT(dead_band_bound(q, rest, 1.0f), 1e-4);
-  EXPECT_NEAR(dbl(y), expected, dead_band_bound(q, rest, 1.0f) * expected);
+  // From rest instead, the step ends within compensated_bound() after 10 s (the slow pair's
+  // zeta w = 17.8 /s: 178 time constants); the plain accumulators' dead band was
+  // ulp(s2) / (2 A2) = 3.9e-5.
+  double bound = 0.0;
+  const double error = settled_error(q, 1.0f, expected, 100000, 10000, bound);
+  EXPECT_LT(bound, 1e-5);
+  EXPECT_LT(error, bound);
 }
 
 TEST(BiquadCascade, SettleOnHighPassGivesZero) {
