@@ -4,7 +4,8 @@ include(GoogleTest)
 # a renamed or missing file is a configure error, never a suite that silently drops out.
 #   jtf_test(<name> LABEL unit|simulation LINK <libraries>...)
 # Labels: unit (one module, fast: `ctest -L unit` is the quick loop), simulation (the servo
-# core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz.
+# core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz, realtime
+# (the loop runner against cyclictest).
 function(jtf_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "LINK")
   if(NOT arg_LABEL MATCHES "^(unit|simulation)$")
@@ -77,6 +78,13 @@ foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_auto
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600
     ENVIRONMENT "JTF_BIN=${CMAKE_BINARY_DIR}/bin;VCAN_VM_TIMEOUT=540")
 endforeach()
+
+# Real-time figures on this machine's kernel: jointd --can none --measure-jitter against
+# cyclictest at 1 and 10 kHz, 10 s each (issue 9; README, "Real-time figures"). Alone on the
+# machine (RUN_SERIAL) so that the other tests do not load it.
+add_test(NAME realtime_figures
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_figures.sh $<TARGET_FILE:jointd> 10)
+set_tests_properties(realtime_figures PROPERTIES LABELS realtime RUN_SERIAL TRUE TIMEOUT 120)
 
 # hal/stm32f405: each board driver against a model of its registers in RAM (tests/stm32f405/).
 jtf_test(test_flash_controller LABEL unit LINK jtf_stm32f405_flash)

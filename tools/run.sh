@@ -17,7 +17,7 @@ packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbench
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
           libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
           clang-tidy gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-          qemu-system-arm)
+          qemu-system-arm rt-tests)
 flash_packages=(stlink-tools openocd dfu-util)
 
 install_missing() {

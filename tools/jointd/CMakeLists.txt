@@ -1,4 +1,5 @@
 add_executable(jointd main.cpp)
 target_include_directories(jointd PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(jointd PRIVATE jtf_can jtf_closed_loop_linux jtf_tools_lib CLI11::CLI11)
+target_link_libraries(jointd PRIVATE jtf_can jtf_closed_loop_linux jtf_hal_loopback jtf_tools_lib
+                      CLI11::CLI11)
 target_link_libraries(jointd PRIVATE jtf_host_flags)

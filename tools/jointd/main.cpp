@@ -1,7 +1,7 @@
 // jointd: the joint firmware running on Linux. The servo core and the robot-bus node run at the
 // servo rate on a fixed-rate loop; the plant is the simulated joint (--drive sim, default) or a
 // CiA 402 drive on a second bus (--drive canopen:IFACE).
-//   jointd --can vcan0 --node 1 [--drive sim|canopen:vcan1] [--config FILE] [--seconds T]
+//   jointd --can vcan0|none --node 1 [--drive sim|canopen:vcan1] [--config FILE] [--seconds T]
 //          [--realtime] [--lock-memory] [--overrun-fault] [--measure-jitter SECONDS]
 //          [--save-path FILE]
 #include <CLI/CLI.hpp>
@@ -18,6 +18,7 @@
 #include "firmware/supervisor.hpp"
 #include "hal/linux/loop_runner.hpp"
 #include "hal/linux/socketcan.hpp"
+#include "hal/loopback/loopback_bus.hpp"
 #include "tools/lib/atomic_file.hpp"
 
 namespace {
@@ -47,7 +48,9 @@ int main(int argc, char** argv) {
   int node_id = 1;
   double seconds = 0.0, jitter_seconds = 0.0;
   bool realtime = false, lock_memory = false, overrun_fault = false;
-  app.add_option("--can", interface, "robot bus interface");
+  app.add_option("--can", interface,
+                 "robot bus interface; none: no bus (the node's frames go nowhere, e.g. to "
+                 "measure the loop alone)");
   app.add_option("--node", node_id, "node id 1..63")->check(CLI::Range(1, 63));
   app.add_option("--drive", drive_spec, "sim | canopen:IFACE");
   app.add_option("--config", config_path, "YAML rig configuration");
@@ -86,11 +89,18 @@ int main(int argc, char** argv) {
   }
 
   jtf::hal::linux_can::SocketCan bus;
+  // --can none: an in-process bus with no other endpoint, so every frame the node sends goes
+  // nowhere and none arrives (the loop and the node do all their work but the socket calls).
+  jtf::hal::loopback::LoopbackBus no_bus;
+  jtf::hal::CanBus* robot_bus = &bus;
+  const bool has_bus = interface != "none";
   // Kernel filters: standard data frames for this node and for the broadcast node 0.
   const std::uint32_t mask = 0x3Fu | 0x80000000u | 0x40000000u;
   const jtf::hal::linux_can::CanFilter filters[2] = {{static_cast<std::uint32_t>(node_id), mask},
                                                      {0u, mask}};
-  if (!bus.open(interface, filters, 2, error)) {
+  if (!has_bus) {
+    robot_bus = no_bus.attach();
+  } else if (!bus.open(interface, filters, 2, error)) {
     std::cerr << "error: " << error << "\n";
     return 2;
   }
@@ -120,8 +130,8 @@ int main(int argc, char** argv) {
     const std::uint64_t missed = loop.wait_next();
     if (overrun_fault && missed != 0)
       jtf::servo_report_faults(joint->servo, jtf::bit(jtf::Fault::kOverrun));
-    if (bus.bus_off() && ++bus_off_wait % 1000 == 0) bus.restart();  // retry about once a second
-    jtf::can::joint_node_tick(node, joint->servo, bus);
+    if (has_bus && bus.bus_off() && ++bus_off_wait % 1000 == 0) bus.restart();  // ~ once a second
+    jtf::can::joint_node_tick(node, joint->servo, *robot_bus);
     drive->tick();  // the servo tick with the drive's motor/encoder, then the plant
   }
   const auto& s = bus.stats();
