@@ -9,6 +9,7 @@ target_link_libraries(jtf_closed_loop PUBLIC jtf_can jtf_firmware jtf_cia402 jtf
 
 add_library(jtf_closed_loop_cia402 STATIC
   cia402/drive_power.cpp
+  cia402/loopback_drive.cpp
   cia402/sim_drive.cpp
   cia402/sim_drive_sdo.cpp)
 target_link_libraries(jtf_closed_loop_cia402 PUBLIC jtf_cia402 jtf_closed_loop jtf_hal_loopback

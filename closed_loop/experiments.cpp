@@ -55,9 +55,18 @@ sim::PlantConfig dynamometer_plant(const RigConfig& rig) {
   return p;
 }
 
-// Start-up as on the rig: auto-zero with the motor off, then position mode holding theta = 0.
-void start(SimJoint& joint) {
-  joint.run_autozero();
+// Start-up as on the rig: auto-zero with the motor off (and, through a drive, the drive
+// brought to operation enabled: at most 1 s more), then position mode holding theta = 0.
+void start(SimJoint& joint, JointPath* path) {
+  if (path) {
+    const int limit = joint.servo.config.sensor.autozero_samples + 1 +
+                      static_cast<int>(joint.servo.config.rate_Hz);
+    for (int i = 0; i < limit && !(torque_sensor_zeroed(joint.servo.sensor) && path->ready()); ++i)
+      path->tick();
+    if (!path->ready()) throw ConfigError("the drive did not reach operation enabled within 1 s");
+  } else {
+    joint.run_autozero();
+  }
   if (servo_set_mode(joint.servo, Mode::kPosition) != CommandResult::kOk)
     throw ConfigError("servo refused position mode after the auto-zero");
 }
@@ -73,12 +82,14 @@ double autozero_seconds(const ServoConfig& servo) {
 
 // One simulated run: the joint, its trace and its faults.
 struct Run {
-  Run(const RigConfig& rig_config, const sim::PlantConfig& plant, ExperimentResult& result_out)
+  Run(const RigConfig& rig_config, const sim::PlantConfig& plant, const ExperimentOptions& o,
+      ExperimentResult& result_out)
       : rig(rig_config),
         joint(plant, rig_config.servo),
+        path(o.path ? o.path(joint) : nullptr),
         result(result_out),
         recorder(rig_config.servo.rate_Hz) {
-    start(joint);
+    start(joint, path.get());
   }
 
   // Follows reference(t) for `seconds` (t from the call), scoring into `score` if given, and
@@ -97,7 +108,10 @@ struct Run {
                             rig.plant.rotor.viscous_Nms_per_rad * ref.omega;
       servo_set_position(joint.servo, {static_cast<float>(ref.theta), static_cast<float>(ref.omega),
                                        static_cast<float>(tau_ff)});
-      joint.tick();
+      if (path)
+        path->tick();
+      else
+        joint.tick();
       result.faults |= joint.servo.faults;
       if (score)
         score->add(ref.theta - joint.servo.theta_rad, ref.theta - joint.plant.theta_load_rad(),
@@ -113,6 +127,7 @@ struct Run {
 
   const RigConfig& rig;
   SimJoint joint;
+  std::unique_ptr<JointPath> path;  // null: joint.tick()
   ExperimentResult& result;
   Recorder recorder;
 };
@@ -123,7 +138,7 @@ ExperimentResult run_disturbance(const RigConfig& rig, const ExperimentOptions& 
   plant.disturbance.kind = sim::DisturbanceKind::kRandom;
   if (o.seed) plant.disturbance.seed = *o.seed;
   plant.disturbance.start_s = autozero_seconds(rig.servo);  // the dynamometer starts after it
-  Run run(rig, plant, r);
+  Run run(rig, plant, o, r);
   const double ramp_rad_s = 0.2;  // the ramp reference of Fig. 10
   Score score;
   run.follow(
@@ -141,7 +156,7 @@ ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
   ExperimentResult r;
   sim::PlantConfig plant = rig.plant;
   plant.disturbance.kind = sim::DisturbanceKind::kNone;
-  Run run(rig, plant, r);
+  Run run(rig, plant, o, r);
   // Approach the trajectory's start, pi/4, by a quintic over 2 s and hold 1 s (not scored).
   const double amplitude = kPi / 4.0, t_move = 2.0, t_hold = 1.0;
   run.follow(
@@ -181,7 +196,7 @@ ExperimentResult run_sensitivity(const RigConfig& rig, const ExperimentOptions& 
     plant.disturbance.kind = sim::DisturbanceKind::kSine;
     plant.disturbance.frequency_rad_s = w;
     plant.disturbance.start_s = autozero_seconds(rig.servo);
-    Run run(rig, plant, r);
+    Run run(rig, plant, o, r);
     const double period = 2.0 * kPi / w;
     run.follow(std::fmax(o.seconds > 0 ? o.seconds : 8.0, 3.0 * period), hold, nullptr);
     std::complex<double> theta_w = 0.0, tau_w = 0.0;

@@ -6,6 +6,8 @@
 // Q(s) is whatever the rig's servo config holds (set it from --q).
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,10 +16,25 @@
 
 namespace jtf::closed_loop {
 
+class SimJoint;
+
+// What carries the servo's commands to the simulated joint in an experiment. By default the sim
+// HAL (SimJoint::tick(): the motor command reaches the plant in the same tick); a JointPath
+// replaces it, e.g. the CiA 402 master and a simulated drive on an in-process bus
+// (closed_loop/cia402/loopback_drive.hpp), so the experiments show what the drive bus costs.
+class JointPath {
+ public:
+  virtual ~JointPath() = default;
+  virtual void tick() = 0;         // one servo tick, then one servo period of the plant
+  virtual bool ready() const = 0;  // commands reach the motor (a drive: operation enabled)
+};
+using JointPathFactory = std::function<std::unique_ptr<JointPath>(SimJoint&)>;
+
 struct ExperimentOptions {
   double seconds = 0.0;                             // 0: the experiment's default duration
   std::optional<std::uint64_t> seed;                // disturbance seed (default: the config's)
   std::vector<double> freqs_rad_s{1.0, 5.0, 10.0};  // sensitivity only
+  JointPathFactory path;                            // empty: the sim HAL (SimJoint::tick())
 };
 
 // One row of the trace, SI units (the CSV columns).

@@ -49,6 +49,7 @@ jtf_test(test_servo_sim LABEL simulation LINK jtf_closed_loop)
 jtf_test(test_experiments LABEL simulation LINK jtf_closed_loop)
 jtf_test(test_sim_drive LABEL simulation LINK jtf_closed_loop_cia402)
 jtf_test(test_servo_through_drive LABEL simulation LINK jtf_closed_loop_cia402)
+jtf_test(test_experiments_through_drive LABEL simulation LINK jtf_closed_loop_cia402)
 jtf_test(test_can_protocol LABEL simulation LINK jtf_can_sim)
 jtf_test(test_ident LABEL simulation LINK jtf_ident jtf_closed_loop)  # runs made on the sim
 jtf_test(test_autotune LABEL simulation LINK jtf_autotune)

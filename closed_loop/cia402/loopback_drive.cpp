@@ -1,0 +1,61 @@
+#include "closed_loop/cia402/loopback_drive.hpp"
+
+#include "closed_loop/cia402/sim_drive.hpp"
+#include "closed_loop/sim_joint.hpp"
+#include "firmware/cia402/cia402_master.hpp"
+#include "hal/loopback/loopback_bus.hpp"
+
+namespace jtf::closed_loop::cia402 {
+namespace {
+
+jtf::cia402::MasterConfig master_config(std::uint32_t cycle_ticks) {
+  jtf::cia402::MasterConfig c;
+  c.cycle_ticks = cycle_ticks;
+  return c;
+}
+
+SimDriveConfig drive_config(const SimJoint& joint) {
+  SimDriveConfig c;
+  c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
+  return c;
+}
+
+class LoopbackDrivePath final : public JointPath {
+ public:
+  LoopbackDrivePath(SimJoint& joint, std::uint32_t cycle_ticks)
+      : joint_(joint),
+        master_(*master_end_, master_config(cycle_ticks)),
+        drive_(*drive_end_, joint.plant, drive_config(joint)),
+        hal_{joint.bridge_adc, master_, master_},
+        period_s_(1.0 / static_cast<double>(joint.servo.config.rate_Hz)) {
+    master_.start();
+  }
+
+  void tick() override {
+    servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
+    master_.tick();
+    drive_.tick(period_s_);
+    joint_.plant.advance(period_s_);
+  }
+  bool ready() const override { return master_.available(); }
+
+ private:
+  SimJoint& joint_;
+  hal::loopback::LoopbackBus bus_;
+  hal::loopback::Endpoint* master_end_ = bus_.attach();
+  hal::loopback::Endpoint* drive_end_ = bus_.attach();
+  jtf::cia402::Cia402Master master_;
+  SimCia402Drive drive_;
+  hal::ServoHal hal_;
+  double period_s_;
+};
+
+}  // namespace
+
+JointPathFactory loopback_drive_path(std::uint32_t cycle_ticks) {
+  return [cycle_ticks](SimJoint& joint) -> std::unique_ptr<JointPath> {
+    return std::make_unique<LoopbackDrivePath>(joint, cycle_ticks);
+  };
+}
+
+}  // namespace jtf::closed_loop::cia402
