@@ -27,7 +27,8 @@ endfunction()
 
 if(JTF_TARGET STREQUAL "board")
   jtf_board_image(jtf-board main.cpp
-                  LINK jtf_can jtf_cia402 jtf_firmware jtf_stm32f405_drivers jtf_stm32f405_bxcan)
+                  LINK jtf_can jtf_cia402 jtf_firmware jtf_stm32f405_drivers jtf_stm32f405_bxcan
+                       jtf_stm32f405_flash)
   add_test(NAME board_image COMMAND ${PROJECT_SOURCE_DIR}/tests/board/check_image.sh
                                     ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/jtf-board.elf)
   add_test(NAME board_heap_does_not_link

@@ -22,6 +22,10 @@ inline constexpr std::uint32_t kHseHz = 8'000'000;
 // The servo tick: TIM2 update at the servo rate (hal/stm32f405/tick_timer.hpp).
 inline constexpr std::uint32_t kServoRateHz = 10'000;
 inline constexpr std::uint32_t kWatchdogTimeoutUs = 5'000;  // IWDG: 50 missed ticks
+// During a SAVE_CONFIG: far above one 16 KB sector's erase (hundreds of milliseconds,
+// flash_controller.hpp; the store erases at most one per save) and the record's programming,
+// even with the fastest LSI (47 kHz: 2.7 s).
+inline constexpr std::uint32_t kSaveWatchdogTimeoutUs = 4'000'000;
 
 // CAN1 = the robot bus (the joint's node, firmware/can), CAN2 = the drive bus (the CiA 402
 // master of the motor drive, firmware/cia402). Both 1 Mbit/s.

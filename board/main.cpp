@@ -10,11 +10,22 @@
 // The tick sees the ADC's conversion sequence (a lost data-ready), the encoder's parity and error
 // flag and the drive master's status through the HAL; an overrun of the tick timer is reported
 // through servo_report_faults() before the next tick, which then commands the safe reaction.
+//
+// The configuration: at start-up the parameter store's latest record (flash sectors 2-3,
+// hal/stm32f405/param_store.hpp) is put in force through the robot bus's own checks
+// (firmware/can/saved_params.hpp; a record refused leaves the defaults). SAVE_CONFIG, only with
+// the servo disabled, is deferred to the idle loop: erasing a sector stalls the CPU (code runs
+// from flash) for up to hundreds of milliseconds, so the idle loop lengthens the watchdog's
+// timeout around the save; meanwhile the tick keeps the servo disabled and the node silent (its
+// frames wait in the controller's FIFO), and reports no overrun for the stall. The PARAM_ACK
+// follows from the first tick after the save.
+#include <atomic>
 #include <cstdint>
 
 #include "board/jtf_f405.hpp"
 #include "board/startup.hpp"
 #include "firmware/can/joint_node.hpp"
+#include "firmware/can/saved_params.hpp"
 #include "firmware/cia402/cia402_master.hpp"
 #include "firmware/servo.hpp"
 #include "firmware/supervisor.hpp"
@@ -22,7 +33,9 @@
 #include "hal/stm32f405/as5047p.hpp"
 #include "hal/stm32f405/bxcan.hpp"
 #include "hal/stm32f405/clock.hpp"
+#include "hal/stm32f405/flash_controller.hpp"
 #include "hal/stm32f405/iwdg.hpp"
+#include "hal/stm32f405/param_store.hpp"
 #include "hal/stm32f405/registers/core.hpp"
 #include "hal/stm32f405/registers/exti.hpp"
 #include "hal/stm32f405/registers/gpio.hpp"
@@ -78,7 +91,7 @@ hw::BxCanConfig drive_bus_config() {
 }
 
 jtf::ServoConfig servo_config() {
-  jtf::ServoConfig c;  // the chapter's defaults; the parameter store comes with issue 10
+  jtf::ServoConfig c;  // the chapter's defaults; a saved record then replaces what it holds
   c.rate_Hz = static_cast<float>(jtf::board::kServoRateHz);
   c.encoder.counts_per_rev = hw::As5047p::kCountsPerRev;
   return c;
@@ -100,18 +113,63 @@ hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));
 hw::IndependentWatchdog watchdog(at<reg::Iwdg>(reg::kIwdgBase));
 jtf::Servo servo;
 jtf::can::JointNode node;
+hw::FlashController flash(at<reg::Flash>(reg::kFlashBase),
+                          reinterpret_cast<volatile std::uint32_t*>(reg::kMemoryBase));
+hw::ParamStore param_store(flash);
 
 bool finished_late_last_tick = false;  // reported by the next tick
+
+// A deferred SAVE_CONFIG: requested by the tick (save_config), written by the idle loop,
+// acknowledged by the tick.
+enum class SaveState : std::uint8_t { kIdle, kRequested, kWriting, kSaved, kFailed };
+std::atomic<SaveState> save_state{SaveState::kIdle};
+std::uint8_t save_record[jtf::can::kSavedParamsMaxBytes];
+std::size_t save_length = 0;
+static_assert(jtf::can::kSavedParamsMaxBytes <= hw::kParamMaxPayload, "a record fits one slot");
+static_assert(std::atomic<SaveState>::is_always_lock_free);
+
+jtf::can::SaveOutcome save_config(void*, const jtf::Servo& s, const jtf::can::JointNode& n) {
+  if (s.mode != jtf::Mode::kDisabled || save_state.load() != SaveState::kIdle)
+    return jtf::can::SaveOutcome::kFailed;  // flash is erased only with the servo disabled
+  save_length = jtf::can::saved_params_encode(n, s, save_record);
+  if (save_length == 0) return jtf::can::SaveOutcome::kFailed;
+  save_state.store(SaveState::kRequested);
+  return jtf::can::SaveOutcome::kDeferred;
+}
+
+// The idle loop's part of a save: the watchdog lengthened over the erase, then restored.
+void run_requested_save() {
+  save_state.store(SaveState::kWriting);
+  (void)watchdog.start(jtf::board::kSaveWatchdogTimeoutUs);
+  const hw::SaveResult result = param_store.save({save_record, save_length});
+  (void)watchdog.start(jtf::board::kWatchdogTimeoutUs);
+  save_state.store(result.status == hw::StoreStatus::kOk ? SaveState::kSaved : SaveState::kFailed);
+}
+
+// At start-up: the latest saved record, if any, through the bus's checks (all or nothing).
+void load_saved_configuration() {
+  std::uint8_t record[jtf::can::kSavedParamsMaxBytes];
+  const hw::LoadResult loaded = param_store.load(record);
+  if (loaded.status == hw::StoreStatus::kOk)
+    (void)jtf::can::saved_params_apply(node, servo, {record, loaded.length});
+}
 
 }  // namespace
 
 extern "C" void tim2_handler() {
   const bool started_late = tick_timer.on_update();
-  if (started_late || finished_late_last_tick)
+  const SaveState save = save_state.load();
+  // A save's flash erase stalls the CPU: its late ticks are expected, not an overrun.
+  if ((started_late || finished_late_last_tick) && save == SaveState::kIdle)
     jtf::servo_report_faults(servo, jtf::bit(jtf::Fault::kOverrun));
   jtf::servo_tick(servo, adc, encoder, drive);  // the final device classes: direct calls
   drive.tick();
-  jtf::can::joint_node_tick(node, servo, robot_bus);
+  if (save == SaveState::kIdle) {
+    jtf::can::joint_node_tick(node, servo, robot_bus);
+  } else if (save == SaveState::kSaved || save == SaveState::kFailed) {
+    jtf::can::joint_node_finish_save(node, robot_bus, save == SaveState::kSaved);
+    save_state.store(SaveState::kIdle);
+  }
   encoder.start_read();
   finished_late_last_tick = tick_timer.tick_done();
   if (!started_late && !finished_late_last_tick) watchdog.refresh();
@@ -167,6 +225,8 @@ int jtf::board::image_main() {
       robot_bus.init() == hw::BxCanInitStatus::kOk && drive_bus.init() == hw::BxCanInitStatus::kOk;
   if (!jtf::servo_init(servo, servo_config()).ok) return 2;
   if (!jtf::can::joint_node_init(node, kNodeId, servo)) return 2;
+  load_saved_configuration();
+  node.save_config = save_config;
   drive.start();
 
   set_priority(kIrqExti4, kPrioritySensors);
@@ -180,5 +240,8 @@ int jtf::board::image_main() {
   // configured rate from whatever clock the start-up reached (on HSI when the crystal failed).
   (void)buses_up;
   if (!tick_timer.start(clock.clocks.apb1_timer_Hz, kServoRateHz)) return 4;
-  for (;;) asm volatile("wfi");
+  for (;;) {
+    if (save_state.load() == SaveState::kRequested) run_requested_save();
+    asm volatile("wfi");
+  }
 }

@@ -90,6 +90,7 @@ set_tests_properties(realtime_figures PROPERTIES LABELS realtime RUN_SERIAL TRUE
 # hal/stm32f405: each board driver against a model of its registers in RAM (tests/stm32f405/).
 jtf_test(test_flash_controller LABEL unit LINK jtf_stm32f405_flash)
 jtf_test(test_param_store LABEL unit LINK jtf_stm32f405_flash)
+jtf_test(test_saved_params LABEL unit LINK jtf_can jtf_stm32f405_flash)
 jtf_test(test_bxcan LABEL unit LINK jtf_stm32f405_bxcan)
 jtf_test(test_stm32_clock LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_ads131m02 LABEL unit LINK jtf_stm32f405_drivers)

@@ -157,9 +157,11 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
     }
     case Function::kSaveConfig: {
       if (raw_u32(d, 0) != kSaveMagic) return reject(node, bus, ErrorReason::kOutOfRange, function);
-      const bool saved = node.save_config && node.save_config(node.save_context, servo, node);
-      ack(node, bus, Param::kSaveConfigAck, saved ? ParamStatus::kOk : ParamStatus::kSaveFailed,
-          0.0f);
+      const SaveOutcome outcome = node.save_config
+                                      ? node.save_config(node.save_context, servo, node)
+                                      : SaveOutcome::kFailed;
+      if (outcome != SaveOutcome::kDeferred)
+        joint_node_finish_save(node, bus, outcome == SaveOutcome::kSaved);
       break;
     }
     default: return reject(node, bus, ErrorReason::kUnknownFunction, function);
@@ -251,6 +253,10 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
     send(node, bus, out);
     send_bus_status(node, bus);
   }
+}
+
+void joint_node_finish_save(JointNode& node, hal::CanBus& bus, bool saved) {
+  ack(node, bus, Param::kSaveConfigAck, saved ? ParamStatus::kOk : ParamStatus::kSaveFailed, 0.0f);
 }
 
 }  // namespace jtf::can

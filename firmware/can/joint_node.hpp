@@ -14,8 +14,12 @@
 namespace jtf::can {
 
 struct JointNode;
-// Persists the configuration (board: flash; Linux: a file). Returns false on failure.
-using SaveConfigFn = bool (*)(void* context, const Servo& servo, const JointNode& node);
+// What a save function answers SAVE_CONFIG with: done (the PARAM_ACK says ok), failed (it says
+// save failed), or deferred: the save goes on outside the tick (the board erases flash from its
+// idle loop), and joint_node_finish_save() sends the ack when it is over.
+enum class SaveOutcome : std::uint8_t { kSaved, kFailed, kDeferred };
+// Persists the configuration (board: flash; Linux: a file).
+using SaveConfigFn = SaveOutcome (*)(void* context, const Servo& servo, const JointNode& node);
 
 struct JointNode {
   std::uint8_t node_id = 1;
@@ -52,6 +56,9 @@ void joint_node_handle(JointNode& node, Servo& servo, const hal::CanFrame& frame
 // Once per servo tick: at most kMaxFramesPerTick received frames, then telemetry and heartbeat
 // when due.
 void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus);
+
+// The PARAM_ACK of a deferred SAVE_CONFIG (SaveOutcome::kDeferred), once the save is over.
+void joint_node_finish_save(JointNode& node, hal::CanBus& bus, bool saved);
 
 // Parameter access (parameters.hpp); `value` in SI units.
 ParamStatus joint_node_read_param(const JointNode& node, const Servo& servo, Param param,

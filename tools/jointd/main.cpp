@@ -32,12 +32,13 @@ struct SaveTarget {
 
 // SAVE_CONFIG: closed_loop/saved_config (every parameter, the rates, the Q in force) written
 // atomically (a kill or a power cut during the save leaves the old file or the new one).
-bool save_config(void* context, const jtf::Servo& servo, const jtf::can::JointNode& node) {
+jtf::can::SaveOutcome save_config(void* context, const jtf::Servo& servo,
+                                  const jtf::can::JointNode& node) {
   const auto* target = static_cast<const SaveTarget*>(context);
   const std::string error = jtf::tools::write_file_atomically(
       target->path, jtf::closed_loop::saved_config_yaml(servo, node));
   if (!error.empty()) std::cerr << "jointd: SAVE_CONFIG: " << error << "\n";
-  return error.empty();
+  return error.empty() ? jtf::can::SaveOutcome::kSaved : jtf::can::SaveOutcome::kFailed;
 }
 
 }  // namespace
