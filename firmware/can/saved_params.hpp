@@ -23,7 +23,8 @@ inline constexpr std::size_t kSavedParamsHeaderBytes = 4;
 inline constexpr std::size_t kSavedParamsEntryBytes = 6;
 // Every table parameter plus the Q coefficients: the most entries a record can hold.
 inline constexpr std::size_t kSavedParamsMaxEntries =
-    static_cast<std::size_t>(kParamCount + kMaxBiquads * kQCoefficientsPerSection);
+    static_cast<std::size_t>(kParamCount) +
+    static_cast<std::size_t>(kMaxBiquads) * static_cast<std::size_t>(kQCoefficientsPerSection);
 inline constexpr std::size_t kSavedParamsMaxBytes =
     kSavedParamsHeaderBytes + kSavedParamsEntryBytes * kSavedParamsMaxEntries;
 
