@@ -18,7 +18,9 @@ struct DriveBench {
   explicit DriveBench(const sim::PlantConfig& pc = closed_loop::default_rig_config().plant,
                       const MasterConfig& mc = MasterConfig{},
                       const SimDriveConfig& dc = SimDriveConfig{})
-      : plant(pc), master(*master_ep, mc), drive(*drive_ep, plant, dc) {}
+      : plant(pc), master(*master_ep, mc), drive(*drive_ep, plant, dc) {
+    drive.power_on();  // up before the master starts (its boot-up reaches `seen` at step())
+  }
   sim::Plant plant;
   LoopbackBus bus;
   Endpoint* master_ep = bus.attach();

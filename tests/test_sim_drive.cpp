@@ -213,6 +213,55 @@ TEST(MasterWithSimDrive, ADriveThatRebootsIsAFault) {
   EXPECT_FALSE(b.master.available());
 }
 
+// Boot-up messages (0x701 [00]) on the bus after the first NMT reset node (0x000 [81 01]),
+// through the bring-up.
+int boot_ups_after_reset(const std::vector<CanFrame>& seen) {
+  int n = 0;
+  bool reset = false;
+  for (const CanFrame& f : seen) {
+    NmtCommand command;
+    std::uint8_t node = 0;
+    if (decode_nmt(f, command, node) && command == NmtCommand::kResetNode && node == 1)
+      reset = true;
+    NmtState state;
+    if (reset && decode_heartbeat(f, 1, state) && state == NmtState::kBootUp) ++n;
+  }
+  return n;
+}
+
+// jointd's order: the master sends its NMT reset node in the very tick the drive powers on. The
+// reset went out while the drive was still initialising (CiA 301: a node takes part in
+// communication only from its boot-up on), so exactly one boot-up follows it, the power-on one.
+TEST(SimDrive, OneBootUpAfterTheResetWhenTheMasterStartsFirst) {
+  const closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  sim::Plant plant(rig.plant);
+  LoopbackBus bus;
+  Endpoint* master_ep = bus.attach();
+  Endpoint* drive_ep = bus.attach();
+  Endpoint* spy = bus.attach();
+  Cia402Master master(*master_ep, MasterConfig{});
+  SimCia402Drive drive(*drive_ep, plant, SimDriveConfig{});
+  master.start();
+  std::vector<CanFrame> seen;
+  for (int k = 0; k < 50 && !master.available(); ++k) {
+    master.tick();
+    drive.tick(kDt);
+    plant.advance(kDt);
+    for (const CanFrame& f : drain(*spy)) seen.push_back(f);
+  }
+  EXPECT_TRUE(master.available()) << cia402::to_string(master.phase());
+  EXPECT_EQ(boot_ups_after_reset(seen), 1);
+  EXPECT_EQ(drive.boot_ups(), 1u);
+}
+
+// The drive already up when the master starts: the reset node gives one boot-up.
+TEST(SimDrive, OneBootUpAfterTheResetOfARunningDrive) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  EXPECT_EQ(boot_ups_after_reset(b.seen), 1);
+  EXPECT_EQ(b.drive.boot_ups(), 2u);  // power-on, the reset node
+}
+
 TEST(SimDrive, SdoServerAbortsUnknownAndReadOnlyObjects) {
   DriveBench b;
   b.drive.tick(kDt);

@@ -111,11 +111,19 @@ void SimCia402Drive::update_motor_command() {
   }
 }
 
-void SimCia402Drive::tick(double dt_s) {
-  if (!powered_on_) {  // power-on: initialisation, then the boot-up message
-    powered_on_ = true;
-    boot();
+// CiA 301's NMT state initialisation: a node in it does not take part in communication; the frames
+// that reached its controller until then are dropped with the initialisation.
+void SimCia402Drive::power_on() {
+  if (powered_on_) return;
+  powered_on_ = true;
+  hal::CanFrame f;
+  for (int i = 0; i < kMaxFramesWhileOff && bus_.receive(f) == hal::CanStatus::kOk; ++i) {
   }
+  boot();
+}
+
+void SimCia402Drive::tick(double dt_s) {
+  power_on();
   const std::uint8_t node = config_.node_id;
   hal::CanFrame f;
   for (std::size_t i = 0; i < config_.max_rx_frames_per_tick; ++i) {

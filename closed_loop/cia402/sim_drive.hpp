@@ -1,7 +1,9 @@
 // A simulated CiA 402 servo drive on the drive bus, acting on a simulated joint (sim/plant):
 //   NMT slave    boot-up 0x700+node [0x00] at power-on and after reset node / reset
 //                communication, then pre-operational; NMT start -> operational, stop,
-//                enter pre-operational
+//                enter pre-operational. Power-on is power_on() or the first tick(); frames
+//                sent before it are never received (the node was still initialising), so an
+//                NMT reset sent then gives no second boot-up
 //   SDO server   expedited only (sim_drive_sdo.cpp): 0x1000 device type (ro), 0x1017 heartbeat
 //                producer time (rw, UINT16 ms), 0x6041 statusword (ro), 0x6060 modes of
 //                operation (rw, INT8: 0 or 10 = CST), 0x6061 modes display (ro), 0x6076 rated
@@ -47,6 +49,11 @@ class SimCia402Drive {
   SimCia402Drive(hal::CanBus& bus, sim::Plant& plant, const SimDriveConfig& config);
   SimCia402Drive(const SimCia402Drive&) = delete;
   SimCia402Drive& operator=(const SimCia402Drive&) = delete;
+
+  // Power-on: initialisation, then the boot-up message; what arrived before is discarded
+  // (at most kMaxFramesWhileOff frames). Only once; tick() calls it if nobody did.
+  void power_on();
+  static constexpr int kMaxFramesWhileOff = 4096;
 
   // Takes in the waiting frames (SYNC work included), produces the heartbeat and holds the
   // plant's motor command for the next dt_s. Call before plant.advance(dt_s).
