@@ -94,6 +94,7 @@ jtf::cia402::Cia402Master drive(drive_bus, [] {
   jtf::cia402::MasterConfig c;
   c.node_id = jtf::board::kDriveNodeId;
   c.cycle_ticks = jtf::board::kServoRateHz / jtf::board::kDriveRateHz;
+  c.tick_rate_Hz = jtf::board::kServoRateHz;  // the master's own heartbeat, in ticks
   return c;
 }());
 hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));

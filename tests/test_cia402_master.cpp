@@ -30,7 +30,7 @@ struct ScriptBench {
   }
 };
 
-// Every frame of the bring-up, as the master sends it: reset node, the five set-up SDOs,
+// Every frame of the bring-up, as the master sends it: reset node, the six set-up SDOs,
 // NMT start, then RPDO + SYNC with the controlword following the statusword.
 TEST(Cia402Master, BringUpFramesByteByByte) {
   ScriptBench b;
@@ -47,6 +47,10 @@ TEST(Cia402Master, BringUpFramesByteByByte) {
   ASSERT_EQ(out.size(), 1u);
   expect_frame(out[0], 0x601, {0x2B, 0x17, 0x10, 0x00, 0x0A, 0x00, 0, 0});  // 0x1017 = 10 ms
   out = b.reply(sdo_download_response(1, 0x1017, 0));
+  ASSERT_EQ(out.size(), 1u);
+  // 0x1016:01 consumer heartbeat time: node 127 (the master) at 25 ms = 0x007F0019.
+  expect_frame(out[0], 0x601, {0x23, 0x16, 0x10, 0x01, 0x19, 0x00, 0x7F, 0x00});
+  out = b.reply(sdo_download_response(1, 0x1016, 1));
   ASSERT_EQ(out.size(), 1u);
   expect_frame(out[0], 0x601, {0x2F, 0x60, 0x60, 0x00, 0x0A, 0, 0, 0});  // 0x6060 = 10 (CST)
   out = b.reply(sdo_download_response(1, 0x6060, 0));
@@ -86,13 +90,14 @@ void script_to_setup_step(ScriptBench& b, int steps) {
   b.reply(heartbeat_frame(1, NmtState::kBootUp));
   const CanFrame answers[] = {
       sdo_upload_response(1, 0x1000, 0, 0x00020192, 4), sdo_download_response(1, 0x1017, 0),
-      sdo_download_response(1, 0x6060, 0), sdo_upload_response(1, 0x6061, 0, 10, 1)};
+      sdo_download_response(1, 0x1016, 1), sdo_download_response(1, 0x6060, 0),
+      sdo_upload_response(1, 0x6061, 0, 10, 1)};
   for (int i = 0; i < steps; ++i) b.reply(answers[i]);
 }
 
 TEST(Cia402Master, SetupAbortIsReportedWithItsCode) {
   ScriptBench b;
-  script_to_setup_step(b, 2);  // the master now writes 0x6060
+  script_to_setup_step(b, 3);  // the master now writes 0x6060
   auto out = b.reply(sdo_abort(0x581, 0x6060, 0, kAbortValueRange));
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(b.master.phase(), MasterPhase::kFault);
@@ -126,7 +131,7 @@ TEST(Cia402Master, SetupSdoTimeoutAbortsWith05040000) {
 TEST(Cia402Master, WrongModeDisplayOrNoBootUpFail) {
   {
     ScriptBench b;
-    script_to_setup_step(b, 3);                        // the master now reads 0x6061
+    script_to_setup_step(b, 4);                        // the master now reads 0x6061
     b.reply(sdo_upload_response(1, 0x6061, 0, 8, 1));  // CSP, not CST
     EXPECT_EQ(b.master.faults(), bit(cia402::MasterFault::kMode));
   }
@@ -148,6 +153,32 @@ TEST(Cia402Master, TakesInABoundedNumberOfFramesPerTick) {
   EXPECT_EQ(b.master_ep->pending(), 40u - 16u);
   b.tick();
   EXPECT_EQ(b.master_ep->pending(), 40u - 32u);
+}
+
+// The master's own heartbeat (CiA 301 7.2.8.3.2.1): 0x700 + 127 [0x05 operational] every
+// 10 ms from start() on, whatever the drive does: every 100 ticks at 10 kHz, every 10 at 1 kHz.
+TEST(Cia402Master, ProducesItsOwnHeartbeat) {
+  for (const std::uint32_t rate_Hz : {10000u, 1000u}) {
+    ScriptBench b;
+    Cia402Master master(*b.master_ep, [&] {
+      MasterConfig c;
+      c.tick_rate_Hz = rate_Hz;
+      return c;
+    }());
+    const std::uint32_t period = rate_Hz / 100;  // 10 ms
+    master.start();
+    std::vector<std::uint32_t> at;
+    for (std::uint32_t k = 1; k <= 3 * period; ++k) {
+      master.tick();
+      for (const CanFrame& f : drain(*b.drive)) {
+        if (f.id != 0x77F) continue;
+        expect_frame(f, 0x77F, {0x05});
+        at.push_back(k);
+      }
+    }
+    const std::vector<std::uint32_t> expected{period, 2 * period, 3 * period};
+    EXPECT_EQ(at, expected) << rate_Hz << " Hz";
+  }
 }
 
 // A CAN controller that has gone bus-off: the master reports it instead of retrying forever.

@@ -20,9 +20,9 @@ namespace {
 using namespace jtf;
 using namespace jtf::test;
 
-// Reset (1 tick), boot-up (1), five SDO round trips (5), NMT start and the first TPDO (1), then
-// one tick per transition 0x06, 0x07, 0x0F and one for the statusword to show it: 11 ticks
-// (1.1 ms at 10 kHz); the bound leaves room for a slower drive.
+// Reset (1 tick), boot-up (1), six SDO round trips (6), NMT start and the first TPDO (1), then
+// one tick per transition 0x06, 0x07, 0x0F and one for the statusword to show it: 12 ticks
+// (1.2 ms at 10 kHz).
 TEST(MasterWithSimDrive, BringsTheDriveToOperationEnabledInCst) {
   DriveBench b;
   const int ticks = b.bring_up(50);
@@ -189,6 +189,48 @@ TEST(MasterWithSimDrive, HeartbeatTimeoutFaultsTheMaster) {
   EXPECT_EQ(b.drive.boot_ups(), 3u);  // power-on, the first and the second reset node
 }
 
+// The drive consumes the master's heartbeat (0x1016:01 = node 127, 25 ms, written at set-up):
+// while the master runs, no heartbeat event over 0.5 s; when the master stops (a hung master:
+// no more ticks, its last torque still in force) the drive sends EMCY 0x8130 (heartbeat error)
+// and faults (0x6007 option 1) once 25 ms have passed since the last heartbeat it received,
+// i.e. in the tick after 250 ticks; the power stage is then off.
+TEST(MasterWithSimDrive, TheDriveFaultsWhenTheMastersHeartbeatStops) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  b.master.command_torque(5.0f);
+  b.step(5000);
+  EXPECT_TRUE(b.master.available());
+  EXPECT_EQ(b.drive.power_state(), PowerState::kOperationEnabled);
+  int master_heartbeats = 0;
+  for (const CanFrame& f : b.seen) {
+    EXPECT_FALSE(f.id == 0x081 && f.data[0] == 0x30 && f.data[1] == 0x81) << "EMCY 0x8130";
+    if (f.id == 0x77F) ++master_heartbeats;
+  }
+  EXPECT_NEAR(master_heartbeats, 50, 1);  // every 10 ms
+
+  // The master runs up to its next heartbeat, then hangs: the drive and the plant go on.
+  auto heartbeat_in = [](const std::vector<CanFrame>& frames) {
+    return std::any_of(frames.begin(), frames.end(),
+                       [](const CanFrame& f) { return f.id == 0x77F; });
+  };
+  b.seen.clear();
+  for (int k = 0; k < 200 && !heartbeat_in(b.seen); ++k) b.step();
+  ASSERT_TRUE(heartbeat_in(b.seen));
+  int emcy = -1;
+  for (int n = 1; n <= 1000 && emcy < 0; ++n) {
+    b.drive.tick(kDt);
+    b.plant.advance(kDt);
+    for (const CanFrame& f : drain(*b.spy))
+      if (f.id == 0x081 && f.dlc == 8 && f.data[0] == 0x30 && f.data[1] == 0x81) emcy = n;
+  }
+  ASSERT_GT(emcy, 0) << "no EMCY 0x8130";
+  EXPECT_GE(emcy, 250);  // 25 ms of 0.1 ms ticks since the tick that took the heartbeat in
+  EXPECT_LE(emcy, 251);
+  EXPECT_EQ(b.drive.motor_command_Nm(), 0.0);
+  for (int k = 0; k < 5; ++k) b.drive.tick(kDt);
+  EXPECT_EQ(b.drive.power_state(), PowerState::kFault);
+}
+
 // A drive that stops answering SYNC (its heartbeat would take 25 ms to tell): TPDO1 missing
 // for pdo_timeout_ticks (10) ticks in a row faults the master, so the servo never runs on a
 // stale encoder for more than 1 ms.
@@ -281,6 +323,29 @@ TEST(SimDrive, SdoServerAbortsUnknownAndReadOnlyObjects) {
   expect_frame(out[3], 0x581, {0x80, 0x60, 0x60, 0x00, 0x30, 0x00, 0x09, 0x06});  // CSP: range
   expect_frame(out[4], 0x581, {0x4B, 0x41, 0x60, 0x00, 0x50, 0x02, 0x00, 0x00});  // 0x0250
   expect_frame(out[5], 0x581, {0x80, 0x60, 0x60, 0x01, 0x11, 0x00, 0x09, 0x06});  // sub-index
+}
+
+// 0x1016 as CiA 301 has it: sub 0 the number of entries (read only), sub 1 the entry.
+TEST(SimDrive, ConsumerHeartbeatTimeObject) {
+  DriveBench b;
+  b.drive.tick(kDt);
+  drain(*b.spy);
+  b.spy->send(sdo_upload_request(1, 0x1016, 0));
+  b.spy->send(sdo_download_request(1, 0x1016, 1, heartbeat_consumer_entry(127, 25), 4));
+  b.spy->send(sdo_upload_request(1, 0x1016, 1));
+  b.spy->send(sdo_download_request(1, 0x1016, 0, 2, 1));
+  b.spy->send(sdo_download_request(1, 0x1016, 2, 0, 4));
+  b.spy->send(sdo_download_request(1, 0x1016, 1, 25, 2));
+  b.drive.tick(kDt);
+  const auto out = drain(*b.spy);
+  ASSERT_EQ(out.size(), 6u);
+  expect_frame(out[0], 0x581, {0x4F, 0x16, 0x10, 0x00, 0x01, 0x00, 0x00, 0x00});  // 1 entry
+  expect_frame(out[1], 0x581, {0x60, 0x16, 0x10, 0x01, 0x00, 0x00, 0x00, 0x00});  // written
+  expect_frame(out[2], 0x581, {0x43, 0x16, 0x10, 0x01, 0x19, 0x00, 0x7F, 0x00});  // 127, 25 ms
+  expect_frame(out[3], 0x581, {0x80, 0x16, 0x10, 0x00, 0x02, 0x00, 0x01, 0x06});  // read only
+  expect_frame(out[4], 0x581, {0x80, 0x16, 0x10, 0x02, 0x11, 0x00, 0x09, 0x06});  // sub-index
+  expect_frame(out[5], 0x581, {0x80, 0x16, 0x10, 0x01, 0x10, 0x00, 0x07, 0x06});  // length
+  EXPECT_EQ(b.drive.heartbeat_consumer(), 0x007F0019u);
 }
 
 }  // namespace

@@ -27,9 +27,15 @@ SimCia402Drive::SimCia402Drive(hal::CanBus& bus, sim::Plant& plant, const SimDri
   reset_application();
 }
 
+void SimCia402Drive::reset_communication() {
+  heartbeat_ms_ = config_.heartbeat_ms;
+  consumer_entry_ = 0;
+  consumer_active_ = false;
+}
+
 void SimCia402Drive::reset_application() {
   power_.reset();
-  heartbeat_ms_ = config_.heartbeat_ms;
+  reset_communication();
   mode_ = 0;
   rpdo_ = Rpdo1{};
   rpdo_pending_ = false;
@@ -63,15 +69,43 @@ void SimCia402Drive::on_nmt(NmtCommand command) {
       boot();
       return;
     case NmtCommand::kResetCommunication:
-      heartbeat_ms_ = config_.heartbeat_ms;
+      reset_communication();
       boot();
       break;
   }
   // 0x6007 abort connection option code 1: losing operational with the power stage on faults.
-  const PowerState s = power_.state();
-  if (was_operational && nmt_ != NmtState::kOperational &&
-      (s == PowerState::kOperationEnabled || s == PowerState::kQuickStopActive))
+  if (was_operational && nmt_ != NmtState::kOperational && power_stage_enabled())
     set_fault(kEmcyCommunication);
+}
+
+bool SimCia402Drive::power_stage_enabled() const {
+  const PowerState s = power_.state();
+  return s == PowerState::kOperationEnabled || s == PowerState::kQuickStopActive;
+}
+
+// Heartbeat consumer (CiA 301, 0x1016): the heartbeat event when the watched node's heartbeat
+// has been missing for the consumer time, counted from the tick that took the last one in.
+void SimCia402Drive::consume_heartbeat(bool received, double dt_s) {
+  const auto time_ms = static_cast<std::uint16_t>(consumer_entry_ & 0xFFFFu);
+  if (time_ms == 0 || (consumer_entry_ >> 16) == 0 || nmt_ == NmtState::kStopped) {
+    consumer_active_ = false;
+    return;
+  }
+  if (received) {
+    consumer_active_ = true;
+    consumer_elapsed_s_ = 0.0;
+    return;
+  }
+  if (!consumer_active_) return;
+  consumer_elapsed_s_ += dt_s;
+  if (consumer_elapsed_s_ < static_cast<double>(time_ms) * 1.0e-3 - 1.0e-9) return;
+  consumer_active_ = false;                                 // until the next heartbeat
+  send(emcy_frame(config_.node_id, kEmcyHeartbeat, 0x11));  // error register: generic, comm.
+  if (power_stage_enabled()) {
+    const PowerState s = power_.state();
+    if (s != PowerState::kFault && s != PowerState::kFaultReactionActive)
+      power_.raise_fault(config_.fault_reaction_ticks);  // 0x6007 option code 1
+  }
 }
 
 // SYNC: act on the RPDO received before it, then send TPDO1 and TPDO2 (transmission type 1).
@@ -125,6 +159,8 @@ void SimCia402Drive::power_on() {
 void SimCia402Drive::tick(double dt_s) {
   power_on();
   const std::uint8_t node = config_.node_id;
+  const auto watched = static_cast<std::uint8_t>((consumer_entry_ >> 16) & 0x7Fu);
+  bool heartbeat_received = false;
   hal::CanFrame f;
   for (std::size_t i = 0; i < config_.max_rx_frames_per_tick; ++i) {
     if (bus_.receive(f) != hal::CanStatus::kOk) break;
@@ -132,8 +168,11 @@ void SimCia402Drive::tick(double dt_s) {
     std::uint8_t target = 0;
     SdoMessage sdo;
     Rpdo1 rpdo;
+    NmtState watched_state;
     if (decode_nmt(f, command, target)) {
       if (target == 0 || target == node) on_nmt(command);
+    } else if (watched != 0 && decode_heartbeat(f, watched, watched_state)) {
+      heartbeat_received = true;
     } else if (nmt_ == NmtState::kStopped) {
       continue;  // stopped: only NMT (and heartbeat production)
     } else if (decode_sdo_request(f, node, sdo)) {
@@ -147,6 +186,7 @@ void SimCia402Drive::tick(double dt_s) {
       on_sync();
     }
   }
+  consume_heartbeat(heartbeat_received, dt_s);
   power_.step();  // T1, T14
   update_motor_command();
   plant_.set_motor_command(motor_command_Nm_);

@@ -4,14 +4,19 @@
 //                enter pre-operational. Power-on is power_on() or the first tick(); frames
 //                sent before it are never received (the node was still initialising), so an
 //                NMT reset sent then gives no second boot-up
-//   SDO server   expedited only (sim_drive_sdo.cpp): 0x1000 device type (ro), 0x1017 heartbeat
+//   SDO server   expedited only (sim_drive_sdo.cpp): 0x1000 device type (ro), 0x1016:00/01
+//                consumer heartbeat time (ro UINT8 1 / rw UINT32), 0x1017 heartbeat
 //                producer time (rw, UINT16 ms), 0x6041 statusword (ro), 0x6060 modes of
 //                operation (rw, INT8: 0 or 10 = CST), 0x6061 modes display (ro), 0x6076 rated
 //                torque (ro, UINT32 mN·m); abort 0x06020000 for any other object
 //   PDOs         operational only, the default mapping of canopen_frames.hpp: the RPDO1 received
 //                before a SYNC is acted on at that SYNC, then TPDO1 and TPDO2 are sent
 //   power        the CiA 402 state machine (drive_power.hpp), driven by the controlword
-//   heartbeat    producer at 0x1017 ms (0 = off, the CiA 301 default)
+//   heartbeat    producer at 0x1017 ms (0 = off, the CiA 301 default); consumer of one node
+//                (0x1016:01: node-ID << 16 | ms, 0 = off, the default; 0x1016:00 reads 1),
+//                active from the first heartbeat of that node on, in every NMT state but
+//                stopped. No heartbeat for that long: EMCY 0x8130 and, with the power stage
+//                enabled, a fault (0x6007 option code 1); it waits for the next heartbeat then
 //   actuator     operation enabled in CST: target torque (per mille of rated) -> the plant's
 //                motor input tau_Md; quick stop active: a damping torque -k w; otherwise 0.
 //                Position, velocity and torque actual come from the plant.
@@ -43,6 +48,7 @@ struct SimDriveConfig {
 inline constexpr std::uint16_t kEmcyNoError = 0x0000;        // error reset
 inline constexpr std::uint16_t kEmcyOvercurrent = 0x2310;    // continuous over-current
 inline constexpr std::uint16_t kEmcyCommunication = 0x8100;  // communication, generic
+inline constexpr std::uint16_t kEmcyHeartbeat = 0x8130;      // life guard or heartbeat error
 
 class SimCia402Drive {
  public:
@@ -68,18 +74,23 @@ class SimCia402Drive {
   std::uint16_t statusword() const { return power_.statusword(); }
   std::int8_t mode_of_operation() const { return mode_; }
   std::uint16_t heartbeat_ms() const { return heartbeat_ms_; }
-  std::int16_t target_torque() const { return target_torque_; }  // latched at the last SYNC
-  double motor_command_Nm() const { return motor_command_Nm_; }  // what the plant gets
+  std::uint32_t heartbeat_consumer() const { return consumer_entry_; }  // 0x1016:01
+  std::int16_t target_torque() const { return target_torque_; }         // latched at the last SYNC
+  double motor_command_Nm() const { return motor_command_Nm_; }         // what the plant gets
   std::uint32_t syncs() const { return syncs_; }
   std::uint32_t boot_ups() const { return boot_ups_; }
 
  private:
-  void boot();               // boot-up message, pre-operational
-  void reset_application();  // NMT reset node: every object to its default
+  void boot();                 // boot-up message, pre-operational
+  void reset_application();    // NMT reset node: every object to its default
+  void reset_communication();  // NMT reset communication: 0x1016, 0x1017 to their defaults
   void on_nmt(canopen::NmtCommand command);
   void on_sync();
   void serve_sdo(const canopen::SdoMessage& request);  // sim_drive_sdo.cpp
+  void serve_heartbeat_consumer(const canopen::SdoMessage& request);
   void update_motor_command();
+  void consume_heartbeat(bool received, double dt_s);
+  bool power_stage_enabled() const;
   void send(const hal::CanFrame& frame) { (void)bus_.send(frame); }
 
   hal::CanBus& bus_;
@@ -92,6 +103,9 @@ class SimCia402Drive {
   std::uint16_t heartbeat_ms_ = 0;
   bool heartbeat_stopped_ = false;
   double heartbeat_elapsed_s_ = 0.0;
+  std::uint32_t consumer_entry_ = 0;  // 0x1016:01
+  bool consumer_active_ = false;      // a heartbeat of that node came since the last event
+  double consumer_elapsed_s_ = 0.0;   // since its last heartbeat
   std::int8_t mode_ = 0;
   canopen::Rpdo1 rpdo_;  // the latest RPDO1, acted on at the next SYNC
   bool rpdo_pending_ = false;

@@ -35,6 +35,7 @@ void SimCia402Drive::serve_sdo(const SdoMessage& m) {
   if (m.kind == SdoKind::kAbort) return;  // the client gave up; expedited: nothing to undo
   if (m.kind != SdoKind::kDownload && m.kind != SdoKind::kUpload)
     return send(sdo_abort(tx, m.index, m.subindex, kAbortBadCommand));  // segmented, block
+  if (m.index == kObjHeartbeatConsumer) return serve_heartbeat_consumer(m);
   Object o;
   if (!find_object(m.index, o)) return send(sdo_abort(tx, m.index, m.subindex, kAbortNoObject));
   if (m.subindex != 0) return send(sdo_abort(tx, m.index, m.subindex, kAbortNoSubindex));
@@ -67,6 +68,24 @@ void SimCia402Drive::serve_sdo(const SdoMessage& m) {
     heartbeat_elapsed_s_ = 0.0;
   }
   send(sdo_download_response(node, m.index, 0));
+}
+
+// 0x1016 consumer heartbeat time, one entry: sub 0 the number of entries (UINT8, read only),
+// sub 1 the entry (UINT32: node-ID << 16 | ms). A new entry restarts the watch: it is active
+// again from the watched node's next heartbeat.
+void SimCia402Drive::serve_heartbeat_consumer(const SdoMessage& m) {
+  const std::uint8_t node = config_.node_id;
+  const std::uint32_t tx = kCobSdoTx + node;
+  if (m.subindex > 1) return send(sdo_abort(tx, m.index, m.subindex, kAbortNoSubindex));
+  if (m.kind == SdoKind::kUpload) {
+    return send(m.subindex == 0 ? sdo_upload_response(node, m.index, 0, 1, 1)
+                                : sdo_upload_response(node, m.index, 1, consumer_entry_, 4));
+  }
+  if (m.subindex == 0) return send(sdo_abort(tx, m.index, 0, kAbortReadOnly));
+  if (m.size != 4) return send(sdo_abort(tx, m.index, 1, kAbortLengthMismatch));
+  consumer_entry_ = m.value & 0x00FFFFFFu;  // bits 24..31 reserved
+  consumer_active_ = false;
+  send(sdo_download_response(node, m.index, 1));
 }
 
 }  // namespace jtf::closed_loop::cia402

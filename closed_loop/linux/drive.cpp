@@ -28,7 +28,7 @@ class CanopenDrive final : public Drive {
  public:
   CanopenDrive(SimJoint& joint, std::uint32_t cycle_ticks)
       : joint_(joint),
-        master_(master_bus_, master_config(cycle_ticks)),
+        master_(master_bus_, master_config(joint, cycle_ticks)),
         drive_(drive_bus_, joint.plant, drive_config(joint)),
         hal_{joint.bridge_adc, master_, master_} {}
 
@@ -47,9 +47,10 @@ class CanopenDrive final : public Drive {
   }
 
  private:
-  static jtf::cia402::MasterConfig master_config(std::uint32_t cycle_ticks) {
+  static jtf::cia402::MasterConfig master_config(const SimJoint& joint, std::uint32_t cycle_ticks) {
     jtf::cia402::MasterConfig c;
     c.cycle_ticks = cycle_ticks;
+    c.tick_rate_Hz = static_cast<std::uint32_t>(joint.servo.config.rate_Hz);  // its heartbeat
     return c;
   }
   static cia402::SimDriveConfig drive_config(const SimJoint& joint) {

@@ -62,6 +62,8 @@ inline constexpr std::uint32_t kAbortDeviceState = 0x08000022;     // not in thi
 
 // Object indices (CiA 301 communication profile, CiA 402 drive profile).
 inline constexpr std::uint16_t kObjDeviceType = 0x1000;         // UINT32, low word = profile 402
+inline constexpr std::uint16_t kObjHeartbeatConsumer = 0x1016;  // ARRAY: sub 0 UINT8 entries,
+                                                                // sub n UINT32 (below)
 inline constexpr std::uint16_t kObjHeartbeatProducer = 0x1017;  // UINT16, ms (0 = off)
 inline constexpr std::uint16_t kObjControlword = 0x6040;        // UINT16
 inline constexpr std::uint16_t kObjStatusword = 0x6041;         // UINT16
@@ -75,6 +77,12 @@ inline constexpr std::uint16_t kObjTorqueActual = 0x6077;       // INT16, per mi
 
 inline constexpr std::int8_t kModeCyclicSyncTorque = 10;  // CST (CiA 402 0x6060 value)
 inline constexpr std::uint16_t kDeviceProfile402 = 402;   // 0x0192
+
+// 0x1016 sub n (CiA 301, consumer heartbeat time): bits 16..23 the producer's node-ID, bits 0..15
+// its consumer heartbeat time in ms; node 0 or time 0 turns the entry off.
+constexpr std::uint32_t heartbeat_consumer_entry(std::uint8_t node, std::uint16_t time_ms) {
+  return (static_cast<std::uint32_t>(node) << 16) | time_ms;
+}
 
 // --- NMT, SYNC, heartbeat, EMCY ---------------------------------------------------------------
 hal::CanFrame nmt_frame(NmtCommand command, std::uint8_t node);

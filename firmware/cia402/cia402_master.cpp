@@ -7,22 +7,33 @@ using namespace jtf::canopen;
 
 constexpr std::uint32_t kDrainFrames = 64;  // stale frames discarded before NMT reset node
 
-// The set-up SDOs, in order (see the header). Step 1's value is the configured heartbeat time.
+// The set-up SDOs, in order (see the header). The heartbeat steps' values come from the
+// configuration (setup_value()).
 struct SetupStep {
   bool upload;
   std::uint16_t index;
+  std::uint8_t sub;
   std::uint32_t value;
   std::uint8_t size;
 };
+constexpr std::uint8_t kStepDeviceType = 0, kStepProducer = 1, kStepConsumer = 2,
+                       kStepModeDisplay = 4, kStepRatedTorque = 5;
 constexpr SetupStep kSetup[] = {
-    {true, kObjDeviceType, 0, 0},          // 0x1000:00 device type (UINT32)
-    {false, kObjHeartbeatProducer, 0, 2},  // 0x1017:00 producer heartbeat time (UINT16)
-    {false, kObjModesOfOperation,          // 0x6060:00 modes of operation (INT8) = CST
+    {true, kObjDeviceType, 0, 0, 0},          // 0x1000:00 device type (UINT32)
+    {false, kObjHeartbeatProducer, 0, 0, 2},  // 0x1017:00 producer heartbeat time (UINT16)
+    {false, kObjHeartbeatConsumer, 1, 0, 4},  // 0x1016:01 consumer heartbeat time (UINT32)
+    {false, kObjModesOfOperation, 0,          // 0x6060:00 modes of operation (INT8) = CST
      static_cast<std::uint8_t>(kModeCyclicSyncTorque), 1},
-    {true, kObjModesDisplay, 0, 0},  // 0x6061:00 modes of operation display
-    {true, kObjRatedTorque, 0, 0},   // 0x6076:00 motor rated torque (UINT32 mN·m)
+    {true, kObjModesDisplay, 0, 0, 0},  // 0x6061:00 modes of operation display
+    {true, kObjRatedTorque, 0, 0, 0},   // 0x6076:00 motor rated torque (UINT32 mN·m)
 };
 constexpr std::uint8_t kSetupSteps = sizeof(kSetup) / sizeof(kSetup[0]);
+
+std::uint32_t setup_value(const MasterConfig& c, std::uint8_t step) {
+  if (step == kStepProducer) return c.heartbeat_producer_ms;
+  if (step == kStepConsumer) return heartbeat_consumer_entry(c.master_node_id, c.drive_consumer_ms);
+  return kSetup[step].value;
+}
 
 bool is_fault(PowerState s) {
   return s == PowerState::kFault || s == PowerState::kFaultReactionActive;
@@ -64,6 +75,11 @@ const char* to_string(MasterPhase phase) {
 Cia402Master::Cia402Master(hal::CanBus& bus, const MasterConfig& config)
     : bus_(bus), config_(config) {
   sdo_.configure(config_.node_id, config_.sdo_timeout_ticks);
+  // master_heartbeat_ms in ticks, rounded to nearest, at least 1 (64-bit: no overflow).
+  const std::uint64_t ticks =
+      (std::uint64_t{config_.master_heartbeat_ms} * config_.tick_rate_Hz + 500u) / 1000u;
+  own_heartbeat_period_ticks_ =
+      config_.master_heartbeat_ms == 0 ? 0u : static_cast<std::uint32_t>(ticks < 1u ? 1u : ticks);
 }
 
 void Cia402Master::start() {
@@ -82,7 +98,17 @@ void Cia402Master::start() {
   sdo_abort_code_ = 0;
   sdo_abort_index_ = 0;
   sdo_abort_sub_ = 0;
+  own_heartbeat_ticks_ = 0;
   sdo_.configure(config_.node_id, config_.sdo_timeout_ticks);
+}
+
+// The master's heartbeat (CiA 301 7.2.8.3.2.1): 0x700 + its node-ID [operational], one period
+// after start() and every period from then on.
+void Cia402Master::produce_heartbeat() {
+  if (own_heartbeat_period_ticks_ == 0 || ++own_heartbeat_ticks_ < own_heartbeat_period_ticks_)
+    return;
+  own_heartbeat_ticks_ = 0;
+  send(heartbeat_frame(config_.master_node_id, NmtState::kOperational));
 }
 
 void Cia402Master::fault_reset() {
@@ -132,6 +158,7 @@ void Cia402Master::send(const hal::CanFrame& frame) {
 
 void Cia402Master::tick() {
   if (phase_ == MasterPhase::kIdle) return;
+  produce_heartbeat();
   if (phase_ == MasterPhase::kReset) {
     hal::CanFrame stale;
     for (std::uint32_t i = 0; i < kDrainFrames && bus_.receive(stale) == hal::CanStatus::kOk; ++i) {
@@ -251,18 +278,18 @@ void Cia402Master::configure_step() {
     const std::uint32_t v = sdo_.value();
     sdo_.acknowledge();
     switch (setup_step_) {
-      case 0:
+      case kStepDeviceType:
         if ((v & 0xFFFFu) != kDeviceProfile402) return fail(MasterFault::kDevice);
         break;
-      case 1:
+      case kStepProducer:
         heartbeat_armed_ = config_.heartbeat_producer_ms > 0;
         heartbeat_ticks_ = 0;
         break;
-      case 3:
+      case kStepModeDisplay:
         if (static_cast<std::int8_t>(v & 0xFFu) != kModeCyclicSyncTorque)
           return fail(MasterFault::kMode);
         break;
-      case 4:
+      case kStepRatedTorque:
         if (v == 0) return fail(MasterFault::kDevice);
         rated_torque_Nm_ = static_cast<float>(v) * 0.001f;
         break;
@@ -279,13 +306,13 @@ void Cia402Master::configure_step() {
     return;
   }
   const SetupStep& s = kSetup[setup_step_];
-  const std::uint32_t value = setup_step_ == 1 ? config_.heartbeat_producer_ms : s.value;
   const bool sent =
-      s.upload ? sdo_.upload(bus_, s.index, 0) : sdo_.download(bus_, s.index, 0, value, s.size);
+      s.upload ? sdo_.upload(bus_, s.index, s.sub)
+               : sdo_.download(bus_, s.index, s.sub, setup_value(config_, setup_step_), s.size);
   if (!sent && ++wait_ticks_ > config_.sdo_timeout_ticks) {  // the bus keeps refusing it
     sdo_abort_code_ = kAbortTimeout;
     sdo_abort_index_ = s.index;
-    sdo_abort_sub_ = 0;
+    sdo_abort_sub_ = s.sub;
     fail(MasterFault::kSdo);
   }
 }

@@ -9,13 +9,18 @@
 //   kWaitBoot   wait for the boot-up message 0x700+node [0x00]
 //   kConfigure  SDO: upload 0x1000 (device type: profile 402), download 0x1017 (heartbeat
 //               producer time; the heartbeat consumer is armed by its response), download
-//               0x6060 = 10 (CST), upload 0x6061 (must read 10), upload 0x6076 (rated torque)
+//               0x1016:01 (the drive's consumer of the master's heartbeat: master_node_id,
+//               drive_consumer_ms), download 0x6060 = 10 (CST), upload 0x6061 (must read 10),
+//               upload 0x6076 (rated torque)
 //   kStart      NMT start [0x01, node]; RPDO + SYNC from now on; wait for the first TPDO1
 //   kRun        controlword from the statusword: 0x06 -> 0x07 -> 0x0F to operation enabled
 //               (or toward request()); torque commands pass only in operation enabled
 //   kFault      a communication or set-up fault: once NMT start was sent, RPDO {0x00 disable
 //               voltage, 0} + SYNC keep going (a live drive turns its power stage off);
 //               fault_reset() starts over from kReset
+// From start() on, in every phase, the master produces its own heartbeat (CiA 301): 0x700 +
+// master_node_id [0x05 operational] every master_heartbeat_ms, so that the drive can tell a
+// master that hung or died and take its power stage off.
 // A drive fault (statusword: fault / fault reaction active) is reported (MasterFault::kDrive)
 // and zero torque is commanded; fault_reset() then sends the controlword bit 7 rising edge and,
 // once the drive is back in switch on disabled, the enable sequence runs again.
@@ -50,6 +55,14 @@ struct MasterConfig {
   std::uint32_t enable_timeout_ticks = 1000;    // statusword reaching operation enabled
   std::uint32_t pdo_timeout_ticks = 10;         // drive cycles (x cycle_ticks ticks) without TPDO1
   std::uint32_t max_rx_frames_per_tick = 16;
+  // The master as a CANopen node of its own: its node-ID (127, above any drive's) and its
+  // heartbeat producer time (0: none), counted in ticks at tick_rate_Hz (the servo rate); the
+  // drive's consumer time for it (0x1016:01; 0: the drive does not watch), more than the
+  // producer time with room for the bus.
+  std::uint8_t master_node_id = 127;
+  std::uint32_t tick_rate_Hz = 10000;
+  std::uint16_t master_heartbeat_ms = 10;
+  std::uint16_t drive_consumer_ms = 25;
 };
 
 // Worst-case bits of one drive cycle: SYNC, RPDO1, TPDO1, TPDO2 (380 bits), and its load at
@@ -141,6 +154,7 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
   void run_step();
   void send(const hal::CanFrame& frame);
   void send_cyclic();
+  void produce_heartbeat();
   void fail(MasterFault fault);  // latches; a non-drive fault enters kFault
 
   hal::CanBus& bus_;
@@ -161,6 +175,8 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
   bool have_tpdo_ = false;
   bool reset_pending_ = false;  // fault reset: bit 7 held high until the fault clears
   std::uint32_t reset_ticks_ = 0;
+  std::uint32_t own_heartbeat_period_ticks_ = 0;  // master_heartbeat_ms at tick_rate_Hz; 0: none
+  std::uint32_t own_heartbeat_ticks_ = 0;
 
   float commanded_Nm_ = 0.0f;
   float rated_torque_Nm_ = 0.0f;
