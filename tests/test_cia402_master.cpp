@@ -181,6 +181,21 @@ TEST(Cia402Master, ProducesItsOwnHeartbeat) {
   }
 }
 
+// stop() before NMT start (no RPDO has gone out yet): NMT stop node alone, then silence (no
+// heartbeat either) however long it ticks; stop() when idle sends nothing.
+TEST(Cia402Master, StopDuringBringUpSendsNmtStopOnly) {
+  ScriptBench b;
+  script_to_setup_step(b, 2);
+  b.master.stop();
+  auto out = drain(*b.drive);
+  ASSERT_EQ(out.size(), 1u);
+  expect_frame(out[0], 0x000, {0x02, 0x01});
+  EXPECT_EQ(b.master.phase(), MasterPhase::kIdle);
+  for (int k = 0; k < 300; ++k) EXPECT_TRUE(b.tick().empty());
+  b.master.stop();
+  EXPECT_TRUE(drain(*b.drive).empty());
+}
+
 // A CAN controller that has gone bus-off: the master reports it instead of retrying forever.
 class BusOffBus final : public hal::CanBus {
  public:

@@ -231,6 +231,50 @@ TEST(MasterWithSimDrive, TheDriveFaultsWhenTheMastersHeartbeatStops) {
   EXPECT_EQ(b.drive.power_state(), PowerState::kFault);
 }
 
+// jointd's exit: stop() sends shutdown in an RPDO + SYNC, then NMT stop, and nothing after;
+// the drive goes to ready to switch on (power stage off, no torque) and NMT stopped, without a
+// fault (it left operational with the power stage off; its heartbeat consumer rests in
+// stopped), sends no PDO any more and goes on with its heartbeat [0x04 stopped]. start() then
+// brings it back (NMT reset node is honoured in stopped).
+TEST(MasterWithSimDrive, StopSendsShutdownThenNmtStopAndTheDriveStops) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  b.master.command_torque(12.5f);
+  b.step(100);
+  ASSERT_GT(b.drive.motor_command_Nm(), 12.0);
+  b.seen.clear();
+  b.master.stop();
+  b.step(1000);  // 0.1 s
+  EXPECT_EQ(b.master.phase(), MasterPhase::kIdle);
+  EXPECT_EQ(b.drive.nmt_state(), NmtState::kStopped);
+  EXPECT_EQ(b.drive.power_state(), PowerState::kReadyToSwitchOn);
+  EXPECT_EQ(b.drive.motor_command_Nm(), 0.0);
+  // The master's frames after stop(): exactly these three, in this order. The drive's: its
+  // answer to that SYNC (TPDO1 showing ready to switch on 0x0231, TPDO2), then heartbeats only.
+  std::vector<CanFrame> from_master, from_drive;
+  for (const CanFrame& f : b.seen) {
+    const bool drive_frame = (f.id & 0x7Fu) == 1 && f.id != 0x201 && f.id != 0x601;
+    (drive_frame ? from_drive : from_master).push_back(f);
+  }
+  ASSERT_GE(from_drive.size(), 2u);
+  Tpdo1 t1;
+  ASSERT_TRUE(decode_tpdo1(from_drive[0], 1, t1));
+  EXPECT_EQ(t1.statusword, 0x0231);
+  EXPECT_EQ(from_drive[1].id, 0x281u);
+  int drive_heartbeats = 0;
+  for (std::size_t i = 2; i < from_drive.size(); ++i) {
+    expect_frame(from_drive[i], 0x701, {0x04});
+    ++drive_heartbeats;
+  }
+  ASSERT_EQ(from_master.size(), 3u);
+  expect_frame(from_master[0], 0x201, {0x06, 0x00, 0x00, 0x00});  // shutdown, no torque
+  expect_frame(from_master[1], 0x080, {});                        // SYNC
+  expect_frame(from_master[2], 0x000, {0x02, 0x01});              // NMT stop node 1
+  EXPECT_NEAR(drive_heartbeats, 10, 1);
+
+  EXPECT_GT(b.bring_up(50), 0) << "start() after stop()";
+}
+
 // A drive that stops answering SYNC (its heartbeat would take 25 ms to tell): TPDO1 missing
 // for pdo_timeout_ticks (10) ticks in a row faults the master, so the servo never runs on a
 // stale encoder for more than 1 ms.

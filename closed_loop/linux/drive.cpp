@@ -1,5 +1,8 @@
 #include "closed_loop/linux/drive.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "closed_loop/cia402/sim_drive.hpp"
 #include "firmware/cia402/cia402_master.hpp"
 #include "hal/linux/socketcan.hpp"
@@ -42,8 +45,19 @@ class CanopenDrive final : public Drive {
   void tick() override {
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
     master_.tick();
-    drive_.tick(period_s(joint_));
-    joint_.plant.advance(period_s(joint_));
+    drive_tick();
+  }
+
+  bool stop(std::string& error) override {
+    master_.stop();
+    // The frames cross the kernel: give them up to 100 servo periods to arrive.
+    for (int i = 0; i < kStopPeriods; ++i) {
+      drive_tick();
+      if (drive_.nmt_state() == canopen::NmtState::kStopped) return true;
+      std::this_thread::sleep_for(std::chrono::duration<double>(period_s(joint_)));
+    }
+    error = "the drive did not reach NMT stopped";
+    return false;
   }
 
  private:
@@ -57,6 +71,12 @@ class CanopenDrive final : public Drive {
     cia402::SimDriveConfig c;
     c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
     return c;
+  }
+
+  static constexpr int kStopPeriods = 100;
+  void drive_tick() {
+    drive_.tick(period_s(joint_));
+    joint_.plant.advance(period_s(joint_));
   }
 
   SimJoint& joint_;

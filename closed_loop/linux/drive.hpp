@@ -12,6 +12,13 @@ class Drive {
  public:
   virtual ~Drive() = default;
   virtual void tick() = 0;  // one servo tick and one servo period of the plant
+  // An orderly stop (jointd's exit): canopen sends shutdown then NMT stop to the drive and
+  // lets the simulated drive take them in; false (with `error`) if it did not reach NMT
+  // stopped within 100 servo periods.
+  virtual bool stop(std::string& error) {
+    (void)error;
+    return true;
+  }
 };
 
 // nullptr and `error` for an unknown spec or a bus that cannot be opened. cycle_ticks: servo

@@ -111,6 +111,23 @@ void Cia402Master::produce_heartbeat() {
   send(heartbeat_frame(config_.master_node_id, NmtState::kOperational));
 }
 
+void Cia402Master::stop() {
+  if (phase_ == MasterPhase::kIdle) return;
+  if (cyclic_) {
+    Rpdo1 pdo;
+    pdo.controlword = kCwShutdown;  // T8 from operation enabled; the torque off first
+    pdo.target_torque = 0;
+    send(encode_rpdo1(config_.node_id, pdo));
+    last_rpdo_ = pdo;
+    send(sync_frame());  // the drive acts on the RPDO at this SYNC
+  }
+  send(nmt_frame(NmtCommand::kStop, config_.node_id));  // NMT 0x000 [0x02, node]
+  phase_ = MasterPhase::kIdle;
+  cyclic_ = false;
+  heartbeat_armed_ = false;
+  sdo_.acknowledge();
+}
+
 void Cia402Master::fault_reset() {
   if (faults_ == bit(MasterFault::kDrive) && phase_ == MasterPhase::kRun) {
     reset_pending_ = true;

@@ -5,6 +5,7 @@
 // (hal::MotorCommand) and the encoder (hal::Encoder).
 //
 // Bring-up, one step per tick at most (phase()):
+//   kIdle       before start() and after stop(): nothing is sent
 //   kReset      NMT reset node [0x81, node]; stale received frames are discarded first
 //   kWaitBoot   wait for the boot-up message 0x700+node [0x00]
 //   kConfigure  SDO: upload 0x1000 (device type: profile 402), download 0x1017 (heartbeat
@@ -113,6 +114,11 @@ class Cia402Master final : public hal::MotorCommand, public hal::Encoder {
 
   void start();  // (re)starts the bring-up; clears every fault
   void tick();   // once per servo tick, after the servo tick
+  // An orderly stop (jointd's exit): once NMT start was sent, RPDO1 {0x06 shutdown, 0} and a
+  // SYNC (the drive acts on it: operation enabled -> ready to switch on, T8, power stage off);
+  // then NMT stop node [0x02, node] (the drive: NMT stopped, no PDOs, no SDO); then idle: no
+  // frame at all, its heartbeat included, until start(). Bounded: four frames.
+  void stop();
   void request(DriveRequest request) { request_ = request; }
   // A drive fault alone: controlword bit 7 rising edge. Any other fault: start() again.
   void fault_reset();

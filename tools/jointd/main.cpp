@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     jtf::can::joint_node_tick(node, joint->servo, bus);
     drive->tick();  // the servo tick with the drive's motor/encoder, then the plant
   }
+  if (!drive->stop(error)) std::cerr << "warning: --drive " << drive_spec << ": " << error << "\n";
   const auto& s = bus.stats();
   std::cerr << "jointd: stopped after " << loop.ticks() << " ticks; frames accepted "
             << node.frames_accepted << ", rejected " << node.frames_rejected << ", other nodes "
