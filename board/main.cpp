@@ -16,6 +16,7 @@
 #include "board/startup.hpp"
 #include "firmware/can/joint_node.hpp"
 #include "firmware/cia402/cia402_master.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "firmware/servo.hpp"
 #include "firmware/supervisor.hpp"
 #include "hal/stm32f405/ads131m02.hpp"
@@ -110,8 +111,8 @@ extern "C" void tim2_handler() {
   const bool started_late = tick_timer.on_update();
   if (started_late || finished_late_last_tick)
     jtf::servo_report_faults(servo, jtf::bit(jtf::Fault::kOverrun));
-  jtf::servo_tick(servo, adc, encoder, drive);  // the final device classes: direct calls
-  drive.tick();
+  jtf::servo_tick(servo, adc, encoder, drive);   // the final device classes: direct calls
+  jtf::cia402::drive_master_tick(drive, servo);  // the drive follows the servo's state
   jtf::can::joint_node_tick(node, servo, robot_bus);
   encoder.start_read();
   finished_late_last_tick = tick_timer.tick_done();

@@ -10,7 +10,9 @@
 #include "closed_loop/cia402/sim_drive.hpp"
 #include "closed_loop/rig_config.hpp"
 #include "common/constants.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "firmware/servo.hpp"
+#include "firmware/supervisor.hpp"
 #include "hal/sim/sim_hal.hpp"
 #include "sim/plant.hpp"
 #include "tests/sim_drive_bench.hpp"
@@ -130,6 +132,124 @@ TEST(ServoThroughCia402Drive, HoldsAPositionSetpointLikeTheDirectJoint) {
 
 TEST(ServoThroughCia402Drive, ADriveCycleOfFiveTicksHoldsItToo) {
   holds_a_position_setpoint_like_the_direct_joint(5);
+}
+
+// The wiring of jointd and the board (firmware/cia402/servo_drive.hpp): the servo tick, the
+// master's tick with the request from the servo's state, the drive, the plant.
+struct FollowingDrive {
+  FollowingDrive(const closed_loop::RigConfig& rig, std::uint32_t cycle_ticks)
+      : d(rig, cycle_ticks), cycle(cycle_ticks) {
+    EXPECT_TRUE(servo_init(d.servo, rig.servo).ok);
+    d.b.master.start();
+  }
+  DriveJoint d;
+  std::uint32_t cycle;
+  // One tick; returns the RPDO1 the master sent in it, if any.
+  bool tick(Rpdo1& rpdo) {
+    servo_tick(d.servo, d.hal);
+    cia402::drive_master_tick(d.b.master, d.servo);
+    d.b.drive.tick(kDt);
+    d.b.plant.advance(kDt);
+    bool sent = false;
+    for (const CanFrame& f : drain(*d.b.spy)) sent = decode_rpdo1(f, 1, rpdo) || sent;
+    return sent;
+  }
+  // Ticks until the first RPDO1 and returns it with the ticks taken (at most one drive cycle).
+  int next_rpdo(Rpdo1& rpdo) {
+    for (std::uint32_t k = 1; k <= cycle; ++k)
+      if (tick(rpdo)) return static_cast<int>(k);
+    return -1;
+  }
+  void run(int ticks) {
+    Rpdo1 r;
+    for (int k = 0; k < ticks; ++k) tick(r);
+  }
+};
+
+// A disabled joint keeps its drive in switched on (the power stage ready, no torque); the first
+// RPDO1 after the joint is disabled, or faults with the torque-off reaction, carries disable
+// operation 0x07 and no torque, and the drive's statusword shows switched on right after (the
+// drive acts at that SYNC); enabling again sends 0x0F at the next drive cycle and torque passes
+// one cycle later (the master waits for the statusword). At the drive's 2 kHz cycle (5 ticks) as
+// at the servo rate.
+void a_disabled_joint_puts_its_drive_into_switched_on(std::uint32_t cycle_ticks) {
+  closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  FollowingDrive j(rig, cycle_ticks);
+  Rpdo1 r;
+  bool enabled_while_disabled = false;
+  for (int k = 0; k < 2000 && !torque_sensor_zeroed(j.d.servo.sensor); ++k) {
+    j.tick(r);
+    enabled_while_disabled |= j.d.b.drive.power_state() == PowerState::kOperationEnabled;
+  }
+  EXPECT_FALSE(enabled_while_disabled);
+  ASSERT_EQ(j.d.b.master.phase(), MasterPhase::kRun);
+  EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kSwitchedOn);
+  EXPECT_EQ(j.d.b.master.faults(), 0);
+  EXPECT_EQ(j.d.b.drive.motor_command_Nm(), 0.0);
+
+  auto enable_and_hold = [&] {
+    ASSERT_EQ(servo_set_mode(j.d.servo, Mode::kPosition), CommandResult::kOk);
+    ASSERT_GT(j.next_rpdo(r), 0);
+    EXPECT_EQ(r.controlword, cia402::kCwEnableOperation);
+    EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kOperationEnabled);
+    j.run(static_cast<int>(2 * cycle_ticks));
+    EXPECT_TRUE(j.d.b.master.available());
+    // Toward 0.1 rad against gravity (m g l sin(0.1) = 1.76 N·m there): the servo's command of
+    // the tick reaches the drive in that tick's RPDO (per mille of the rated 50 N·m).
+    ASSERT_EQ(servo_set_position(j.d.servo, {0.1f, 0.0f, 0.0f}), CommandResult::kOk);
+    j.run(5000);
+    ASSERT_GT(j.next_rpdo(r), 0);
+    EXPECT_GT(std::fabs(j.d.servo.tau_motor_cmd_Nm), 0.5f);
+    EXPECT_EQ(j.d.b.drive.target_torque(),
+              canopen::torque_to_per_mille(j.d.servo.tau_motor_cmd_Nm, 50.0f));
+  };
+  auto expect_switched_on_at_the_next_rpdo = [&](const char* why) {
+    const int ticks = j.next_rpdo(r);
+    ASSERT_GT(ticks, 0) << why;
+    EXPECT_LE(ticks, static_cast<int>(cycle_ticks)) << why;
+    EXPECT_EQ(r.controlword, cia402::kCwSwitchOn) << why;
+    EXPECT_EQ(r.target_torque, 0) << why;
+    EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kSwitchedOn) << why;
+    EXPECT_EQ(j.d.b.drive.motor_command_Nm(), 0.0) << why;
+    j.run(100);
+    EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kSwitchedOn) << why;
+    EXPECT_EQ(j.d.b.master.faults(), 0) << why;
+  };
+
+  enable_and_hold();
+  ASSERT_EQ(servo_set_mode(j.d.servo, Mode::kDisabled), CommandResult::kOk);
+  expect_switched_on_at_the_next_rpdo("disabled");
+  enable_and_hold();
+  servo_report_faults(j.d.servo, bit(Fault::kOverrun));  // torque off (the default reaction)
+  expect_switched_on_at_the_next_rpdo("faulted");
+  servo_clear_faults(j.d.servo);
+  enable_and_hold();
+}
+
+TEST(ServoThroughCia402Drive, ADisabledJointPutsItsDriveIntoSwitchedOn) {
+  a_disabled_joint_puts_its_drive_into_switched_on(1);
+}
+
+TEST(ServoThroughCia402Drive, ADisabledJointPutsItsDriveIntoSwitchedOnAtA2kHzCycle) {
+  a_disabled_joint_puts_its_drive_into_switched_on(5);
+}
+
+// With the damped hold as the safe reaction a fault keeps the drive in operation enabled: the
+// hold's -kd w reaches the plant through it.
+TEST(ServoThroughCia402Drive, ADampedHoldKeepsTheDriveEnabled) {
+  closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  rig.servo.supervisor.safe_reaction = SafeReaction::kDampedHold;
+  FollowingDrive j(rig, 1);
+  for (int k = 0; k < 2000 && !torque_sensor_zeroed(j.d.servo.sensor); ++k) j.run(1);
+  ASSERT_EQ(servo_set_mode(j.d.servo, Mode::kPosition), CommandResult::kOk);
+  j.run(2000);
+  servo_report_faults(j.d.servo, bit(Fault::kOverrun));
+  Rpdo1 r;
+  ASSERT_GT(j.next_rpdo(r), 0);
+  EXPECT_EQ(r.controlword, cia402::kCwEnableOperation);
+  j.run(100);
+  EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kOperationEnabled);
+  EXPECT_TRUE(j.d.b.master.available());
 }
 
 // The bus load of the drive cycle: SYNC 55, RPDO1 95, TPDO1 135, TPDO2 95 bits, worst-case

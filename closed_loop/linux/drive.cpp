@@ -5,6 +5,7 @@
 
 #include "closed_loop/cia402/sim_drive.hpp"
 #include "firmware/cia402/cia402_master.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "hal/linux/socketcan.hpp"
 
 namespace jtf::closed_loop {
@@ -44,7 +45,7 @@ class CanopenDrive final : public Drive {
 
   void tick() override {
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
-    master_.tick();
+    jtf::cia402::drive_master_tick(master_, joint_.servo);  // the drive follows the servo
     drive_tick();
   }
 
