@@ -40,8 +40,13 @@ echo "ok: tracked 0.5 rad through the CiA 402 drive (theta $(last_theta))"
 cansend vcan0 041#00
 wait_for 10 last_is_switched_on || fail "disabled, the drive was not put into switched on (RPDO $(last_controlword))"
 echo "ok: disabled, the drive is back in switched on (RPDO 0x07)"
+# Frames for node 2 and a remote frame for node 1: the kernel filter on the node's ids keeps
+# them from jointd, so node.frames_other_nodes stays 0 (docs/can-protocol.md).
+cansend vcan0 042#00
+cansend vcan0 041#R
 kill -TERM "$jointd"
 wait "$jointd" || fail "jointd exited with an error"
+grep -q "other nodes 0," "$work/jointd.log" || fail "frames for other nodes reached jointd"
 grep -q "warning: --drive" "$work/jointd.log" && fail "the drive did not stop at the exit"
 wait_for 10 grep -q " 000#0201$" "$work/drive.log" || fail "no NMT stop (000#0201) at the exit"
 sleep 0.5  # candump's last lines (a PDO after the stop would be there by now)

@@ -1,7 +1,9 @@
 // The joint's node on the robot bus: decodes commands into servo calls, answers parameter
 // requests, rejects bad frames with an ERROR frame and a counter (never touching the setpoint
 // or the mode), and sends telemetry and a sequenced heartbeat at their rates.
-// Frames for other nodes are normal traffic on a shared bus: they are counted, not answered.
+// Frames for other nodes are normal traffic on a shared bus: they are counted, not answered
+// (frames_other_nodes; behind a receive filter on the node's ids they never arrive, see the
+// parameter's note in parameters.hpp).
 #pragma once
 #include <cstdint>
 

@@ -85,6 +85,7 @@ struct ParamSpec {
   const char* unit;
   bool writable;
   float min = 0.0f, max = 0.0f;  // the accepted range of a write (writable parameters)
+  const char* note = nullptr;    // what the docs say below the table (tools/can/can_text.cpp)
 };
 
 // clang-format off
@@ -107,7 +108,14 @@ inline constexpr ParamSpec kParams[] = {
   {Param::kNodeId, "node_id", "", false},
   {Param::kFramesAccepted, "node.frames_accepted", "frames", false},
   {Param::kFramesRejected, "node.frames_rejected", "frames", false},
-  {Param::kFramesOtherNodes, "node.frames_other_nodes", "frames", false},
+  {Param::kFramesOtherNodes, "node.frames_other_nodes", "frames", false, 0.0f, 0.0f,
+   "the frames that reached the node and are not for it: extended-id and remote frames, and "
+   "standard frames for another node id (joint_node_handle). Only what passes the receive "
+   "filter reaches the node: jointd's kernel filter passes standard data frames on this node's "
+   "ids and on node 0 only, so under jointd it stays 0; the board's bxCAN filter (mask mode, "
+   "which does not compare RTR) also passes remote frames on those ids, and it counts them; on "
+   "a bus without a filter (the in-process loopback bus of the tests) it counts every frame "
+   "for another node."},
   {Param::kQGain, "q.gain", "", true, -100.0f, 100.0f},
   {Param::kQCount, "q.count", "sections", true, 0.0f, 4.0f},
   {Param::kQCommit, "q.commit", "write 1", true, 1.0f, 1.0f},

@@ -201,6 +201,8 @@ std::string markdown_param_table() {
   out << "} delta form (s = 0.." << kMaxBiquads - 1 << ", c = 0.." << kQCoefficientsPerSection - 1
       << "), pending until " << to_string(Param::kQCommit)
       << " | | yes, |value| <= " << kMaxQCoefficient << " |\n";
+  for (const ParamSpec& p : kParams)
+    if (p.note != nullptr) out << "\n`" << p.name << "`: " << p.note << "\n";
   return out.str();
 }
 
