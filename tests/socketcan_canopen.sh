@@ -34,7 +34,11 @@ cansend vcan0 041#01
 wait_for 30 drive_enabled || fail "the drive never reached operation enabled (RPDO 0x0F)"
 cansend vcan0 081#0000003F00000000
 wait_for 60 theta_near 0.5 || fail "no tracking through the drive (last theta $(last_theta))"
-sleep 2
+# The step overshoots by 20.5 mrad at 1.5 s (the in-process 1 kHz rig; more than the 20 mrad of
+# theta_near) and then decays with the loop's slow pole, H(0) ki / (H(0) kp + (1 - H(0)) m g l
+# cos 0.5) = 0.22 /s (tau 4.6 s): about 7 mrad 6 s later, 15 mrad if the guest's
+# simulated time runs at half speed. So the check comes 6 s after the band was first reached.
+sleep 6
 theta_near 0.5 || fail "did not settle at 0.5 rad through the drive (last theta $(last_theta))"
 echo "ok: tracked 0.5 rad through the CiA 402 drive (theta $(last_theta))"
 cansend vcan0 041#00

@@ -47,13 +47,14 @@ struct DirectJoint {
 };
 
 struct DriveJoint {
-  static MasterConfig bench_config(std::uint32_t cycle_ticks) {
+  static MasterConfig bench_config(const closed_loop::RigConfig& rig, std::uint32_t cycle_ticks) {
     MasterConfig c;
     c.cycle_ticks = cycle_ticks;
+    c.tick_rate_Hz = static_cast<std::uint32_t>(rig.servo.rate_Hz);  // its heartbeat's period
     return c;
   }
   DriveJoint(const closed_loop::RigConfig& rig, std::uint32_t cycle_ticks)
-      : b(rig.plant, bench_config(cycle_ticks)) {}
+      : b(rig.plant, bench_config(rig, cycle_ticks)) {}
   DriveBench b;
   hal::sim::SimBridgeAdc adc{b.plant};
   hal::ServoHal hal{adc, b.master, b.master};
