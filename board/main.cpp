@@ -27,6 +27,7 @@
 #include "firmware/can/joint_node.hpp"
 #include "firmware/can/saved_params.hpp"
 #include "firmware/cia402/cia402_master.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "firmware/servo.hpp"
 #include "firmware/supervisor.hpp"
 #include "hal/stm32f405/ads131m02.hpp"
@@ -107,6 +108,7 @@ jtf::cia402::Cia402Master drive(drive_bus, [] {
   jtf::cia402::MasterConfig c;
   c.node_id = jtf::board::kDriveNodeId;
   c.cycle_ticks = jtf::board::kServoRateHz / jtf::board::kDriveRateHz;
+  c.tick_rate_Hz = jtf::board::kServoRateHz;  // the master's own heartbeat, in ticks
   return c;
 }());
 hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));
@@ -162,8 +164,8 @@ extern "C" void tim2_handler() {
   // A save's flash erase stalls the CPU: its late ticks are expected, not an overrun.
   if ((started_late || finished_late_last_tick) && save == SaveState::kIdle)
     jtf::servo_report_faults(servo, jtf::bit(jtf::Fault::kOverrun));
-  jtf::servo_tick(servo, adc, encoder, drive);  // the final device classes: direct calls
-  drive.tick();
+  jtf::servo_tick(servo, adc, encoder, drive);   // the final device classes: direct calls
+  jtf::cia402::drive_master_tick(drive, servo);  // the drive follows the servo's state
   if (save == SaveState::kIdle) {
     jtf::can::joint_node_tick(node, servo, robot_bus);
   } else if (save == SaveState::kSaved || save == SaveState::kFailed) {

@@ -56,14 +56,14 @@ sim::PlantConfig dynamometer_plant(const RigConfig& rig) {
 }
 
 // Start-up as on the rig: auto-zero with the motor off (and, through a drive, the drive
-// brought to operation enabled: at most 1 s more), then position mode holding theta = 0.
+// brought up: at most 1 s more), then position mode holding theta = 0.
 void start(SimJoint& joint, JointPath* path) {
   if (path) {
     const int limit = joint.servo.config.sensor.autozero_samples + 1 +
                       static_cast<int>(joint.servo.config.rate_Hz);
     for (int i = 0; i < limit && !(torque_sensor_zeroed(joint.servo.sensor) && path->ready()); ++i)
       path->tick();
-    if (!path->ready()) throw ConfigError("the drive did not reach operation enabled within 1 s");
+    if (!path->ready()) throw ConfigError("the drive was not brought up within 1 s");
   } else {
     joint.run_autozero();
   }

@@ -20,9 +20,9 @@ namespace {
 using namespace jtf;
 using namespace jtf::test;
 
-// Reset (1 tick), boot-up (1), five SDO round trips (5), NMT start and the first TPDO (1), then
-// one tick per transition 0x06, 0x07, 0x0F and one for the statusword to show it: 11 ticks
-// (1.1 ms at 10 kHz); the bound leaves room for a slower drive.
+// Reset (1 tick), boot-up (1), six SDO round trips (6), NMT start and the first TPDO (1), then
+// one tick per transition 0x06, 0x07, 0x0F and one for the statusword to show it: 12 ticks
+// (1.2 ms at 10 kHz).
 TEST(MasterWithSimDrive, BringsTheDriveToOperationEnabledInCst) {
   DriveBench b;
   const int ticks = b.bring_up(50);
@@ -189,6 +189,92 @@ TEST(MasterWithSimDrive, HeartbeatTimeoutFaultsTheMaster) {
   EXPECT_EQ(b.drive.boot_ups(), 3u);  // power-on, the first and the second reset node
 }
 
+// The drive consumes the master's heartbeat (0x1016:01 = node 127, 25 ms, written at set-up):
+// while the master runs, no heartbeat event over 0.5 s; when the master stops (a hung master:
+// no more ticks, its last torque still in force) the drive sends EMCY 0x8130 (heartbeat error)
+// and faults (0x6007 option 1) once 25 ms have passed since the last heartbeat it received,
+// i.e. in the tick after 250 ticks; the power stage is then off.
+TEST(MasterWithSimDrive, TheDriveFaultsWhenTheMastersHeartbeatStops) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  b.master.command_torque(5.0f);
+  b.step(5000);
+  EXPECT_TRUE(b.master.available());
+  EXPECT_EQ(b.drive.power_state(), PowerState::kOperationEnabled);
+  int master_heartbeats = 0;
+  for (const CanFrame& f : b.seen) {
+    EXPECT_FALSE(f.id == 0x081 && f.data[0] == 0x30 && f.data[1] == 0x81) << "EMCY 0x8130";
+    if (f.id == 0x77F) ++master_heartbeats;
+  }
+  EXPECT_NEAR(master_heartbeats, 50, 1);  // every 10 ms
+
+  // The master runs up to its next heartbeat, then hangs: the drive and the plant go on.
+  auto heartbeat_in = [](const std::vector<CanFrame>& frames) {
+    return std::any_of(frames.begin(), frames.end(),
+                       [](const CanFrame& f) { return f.id == 0x77F; });
+  };
+  b.seen.clear();
+  for (int k = 0; k < 200 && !heartbeat_in(b.seen); ++k) b.step();
+  ASSERT_TRUE(heartbeat_in(b.seen));
+  int emcy = -1;
+  for (int n = 1; n <= 1000 && emcy < 0; ++n) {
+    b.drive.tick(kDt);
+    b.plant.advance(kDt);
+    for (const CanFrame& f : drain(*b.spy))
+      if (f.id == 0x081 && f.dlc == 8 && f.data[0] == 0x30 && f.data[1] == 0x81) emcy = n;
+  }
+  ASSERT_GT(emcy, 0) << "no EMCY 0x8130";
+  EXPECT_GE(emcy, 250);  // 25 ms of 0.1 ms ticks since the tick that took the heartbeat in
+  EXPECT_LE(emcy, 251);
+  EXPECT_EQ(b.drive.motor_command_Nm(), 0.0);
+  for (int k = 0; k < 5; ++k) b.drive.tick(kDt);
+  EXPECT_EQ(b.drive.power_state(), PowerState::kFault);
+}
+
+// jointd's exit: stop() sends shutdown in an RPDO + SYNC, then NMT stop, and nothing after;
+// the drive goes to ready to switch on (power stage off, no torque) and NMT stopped, without a
+// fault (it left operational with the power stage off; its heartbeat consumer rests in
+// stopped), sends no PDO any more and goes on with its heartbeat [0x04 stopped]. start() then
+// brings it back (NMT reset node is honoured in stopped).
+TEST(MasterWithSimDrive, StopSendsShutdownThenNmtStopAndTheDriveStops) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  b.master.command_torque(12.5f);
+  b.step(100);
+  ASSERT_GT(b.drive.motor_command_Nm(), 12.0);
+  b.seen.clear();
+  b.master.stop();
+  b.step(1000);  // 0.1 s
+  EXPECT_EQ(b.master.phase(), MasterPhase::kIdle);
+  EXPECT_EQ(b.drive.nmt_state(), NmtState::kStopped);
+  EXPECT_EQ(b.drive.power_state(), PowerState::kReadyToSwitchOn);
+  EXPECT_EQ(b.drive.motor_command_Nm(), 0.0);
+  // The master's frames after stop(): exactly these three, in this order. The drive's: its
+  // answer to that SYNC (TPDO1 showing ready to switch on 0x0231, TPDO2), then heartbeats only.
+  std::vector<CanFrame> from_master, from_drive;
+  for (const CanFrame& f : b.seen) {
+    const bool drive_frame = (f.id & 0x7Fu) == 1 && f.id != 0x201 && f.id != 0x601;
+    (drive_frame ? from_drive : from_master).push_back(f);
+  }
+  ASSERT_GE(from_drive.size(), 2u);
+  Tpdo1 t1;
+  ASSERT_TRUE(decode_tpdo1(from_drive[0], 1, t1));
+  EXPECT_EQ(t1.statusword, 0x0231);
+  EXPECT_EQ(from_drive[1].id, 0x281u);
+  int drive_heartbeats = 0;
+  for (std::size_t i = 2; i < from_drive.size(); ++i) {
+    expect_frame(from_drive[i], 0x701, {0x04});
+    ++drive_heartbeats;
+  }
+  ASSERT_EQ(from_master.size(), 3u);
+  expect_frame(from_master[0], 0x201, {0x06, 0x00, 0x00, 0x00});  // shutdown, no torque
+  expect_frame(from_master[1], 0x080, {});                        // SYNC
+  expect_frame(from_master[2], 0x000, {0x02, 0x01});              // NMT stop node 1
+  EXPECT_NEAR(drive_heartbeats, 10, 1);
+
+  EXPECT_GT(b.bring_up(50), 0) << "start() after stop()";
+}
+
 // A drive that stops answering SYNC (its heartbeat would take 25 ms to tell): TPDO1 missing
 // for pdo_timeout_ticks (10) ticks in a row faults the master, so the servo never runs on a
 // stale encoder for more than 1 ms.
@@ -213,6 +299,55 @@ TEST(MasterWithSimDrive, ADriveThatRebootsIsAFault) {
   EXPECT_FALSE(b.master.available());
 }
 
+// Boot-up messages (0x701 [00]) on the bus after the first NMT reset node (0x000 [81 01]),
+// through the bring-up.
+int boot_ups_after_reset(const std::vector<CanFrame>& seen) {
+  int n = 0;
+  bool reset = false;
+  for (const CanFrame& f : seen) {
+    NmtCommand command;
+    std::uint8_t node = 0;
+    if (decode_nmt(f, command, node) && command == NmtCommand::kResetNode && node == 1)
+      reset = true;
+    NmtState state;
+    if (reset && decode_heartbeat(f, 1, state) && state == NmtState::kBootUp) ++n;
+  }
+  return n;
+}
+
+// jointd's order: the master sends its NMT reset node in the very tick the drive powers on. The
+// reset went out while the drive was still initialising (CiA 301: a node takes part in
+// communication only from its boot-up on), so exactly one boot-up follows it, the power-on one.
+TEST(SimDrive, OneBootUpAfterTheResetWhenTheMasterStartsFirst) {
+  const closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  sim::Plant plant(rig.plant);
+  LoopbackBus bus;
+  Endpoint* master_ep = bus.attach();
+  Endpoint* drive_ep = bus.attach();
+  Endpoint* spy = bus.attach();
+  Cia402Master master(*master_ep, MasterConfig{});
+  SimCia402Drive drive(*drive_ep, plant, SimDriveConfig{});
+  master.start();
+  std::vector<CanFrame> seen;
+  for (int k = 0; k < 50 && !master.available(); ++k) {
+    master.tick();
+    drive.tick(kDt);
+    plant.advance(kDt);
+    for (const CanFrame& f : drain(*spy)) seen.push_back(f);
+  }
+  EXPECT_TRUE(master.available()) << cia402::to_string(master.phase());
+  EXPECT_EQ(boot_ups_after_reset(seen), 1);
+  EXPECT_EQ(drive.boot_ups(), 1u);
+}
+
+// The drive already up when the master starts: the reset node gives one boot-up.
+TEST(SimDrive, OneBootUpAfterTheResetOfARunningDrive) {
+  DriveBench b;
+  ASSERT_GT(b.bring_up(50), 0);
+  EXPECT_EQ(boot_ups_after_reset(b.seen), 1);
+  EXPECT_EQ(b.drive.boot_ups(), 2u);  // power-on, the reset node
+}
+
 TEST(SimDrive, SdoServerAbortsUnknownAndReadOnlyObjects) {
   DriveBench b;
   b.drive.tick(kDt);
@@ -232,6 +367,29 @@ TEST(SimDrive, SdoServerAbortsUnknownAndReadOnlyObjects) {
   expect_frame(out[3], 0x581, {0x80, 0x60, 0x60, 0x00, 0x30, 0x00, 0x09, 0x06});  // CSP: range
   expect_frame(out[4], 0x581, {0x4B, 0x41, 0x60, 0x00, 0x50, 0x02, 0x00, 0x00});  // 0x0250
   expect_frame(out[5], 0x581, {0x80, 0x60, 0x60, 0x01, 0x11, 0x00, 0x09, 0x06});  // sub-index
+}
+
+// 0x1016 as CiA 301 has it: sub 0 the number of entries (read only), sub 1 the entry.
+TEST(SimDrive, ConsumerHeartbeatTimeObject) {
+  DriveBench b;
+  b.drive.tick(kDt);
+  drain(*b.spy);
+  b.spy->send(sdo_upload_request(1, 0x1016, 0));
+  b.spy->send(sdo_download_request(1, 0x1016, 1, heartbeat_consumer_entry(127, 25), 4));
+  b.spy->send(sdo_upload_request(1, 0x1016, 1));
+  b.spy->send(sdo_download_request(1, 0x1016, 0, 2, 1));
+  b.spy->send(sdo_download_request(1, 0x1016, 2, 0, 4));
+  b.spy->send(sdo_download_request(1, 0x1016, 1, 25, 2));
+  b.drive.tick(kDt);
+  const auto out = drain(*b.spy);
+  ASSERT_EQ(out.size(), 6u);
+  expect_frame(out[0], 0x581, {0x4F, 0x16, 0x10, 0x00, 0x01, 0x00, 0x00, 0x00});  // 1 entry
+  expect_frame(out[1], 0x581, {0x60, 0x16, 0x10, 0x01, 0x00, 0x00, 0x00, 0x00});  // written
+  expect_frame(out[2], 0x581, {0x43, 0x16, 0x10, 0x01, 0x19, 0x00, 0x7F, 0x00});  // 127, 25 ms
+  expect_frame(out[3], 0x581, {0x80, 0x16, 0x10, 0x00, 0x02, 0x00, 0x01, 0x06});  // read only
+  expect_frame(out[4], 0x581, {0x80, 0x16, 0x10, 0x02, 0x11, 0x00, 0x09, 0x06});  // sub-index
+  expect_frame(out[5], 0x581, {0x80, 0x16, 0x10, 0x01, 0x10, 0x00, 0x07, 0x06});  // length
+  EXPECT_EQ(b.drive.heartbeat_consumer(), 0x007F0019u);
 }
 
 }  // namespace

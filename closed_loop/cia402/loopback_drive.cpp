@@ -3,14 +3,16 @@
 #include "closed_loop/cia402/sim_drive.hpp"
 #include "closed_loop/sim_joint.hpp"
 #include "firmware/cia402/cia402_master.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "hal/loopback/loopback_bus.hpp"
 
 namespace jtf::closed_loop::cia402 {
 namespace {
 
-jtf::cia402::MasterConfig master_config(std::uint32_t cycle_ticks) {
+jtf::cia402::MasterConfig master_config(const SimJoint& joint, std::uint32_t cycle_ticks) {
   jtf::cia402::MasterConfig c;
   c.cycle_ticks = cycle_ticks;
+  c.tick_rate_Hz = static_cast<std::uint32_t>(joint.servo.config.rate_Hz);  // its heartbeat
   return c;
 }
 
@@ -24,7 +26,7 @@ class LoopbackDrivePath final : public JointPath {
  public:
   LoopbackDrivePath(SimJoint& joint, std::uint32_t cycle_ticks)
       : joint_(joint),
-        master_(*master_end_, master_config(cycle_ticks)),
+        master_(*master_end_, master_config(joint, cycle_ticks)),
         drive_(*drive_end_, joint.plant, drive_config(joint)),
         hal_{joint.bridge_adc, master_, master_},
         period_s_(1.0 / static_cast<double>(joint.servo.config.rate_Hz)) {
@@ -33,11 +35,15 @@ class LoopbackDrivePath final : public JointPath {
 
   void tick() override {
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
-    master_.tick();
+    jtf::cia402::drive_master_tick(master_, joint_.servo);  // the drive follows the servo
     drive_.tick(period_s_);
     joint_.plant.advance(period_s_);
   }
-  bool ready() const override { return master_.available(); }
+  // Brought up and healthy: the drive waits in switched on while the servo is disabled and
+  // follows it to operation enabled when it is enabled.
+  bool ready() const override {
+    return master_.phase() == jtf::cia402::MasterPhase::kRun && master_.faults() == 0;
+  }
 
  private:
   SimJoint& joint_;

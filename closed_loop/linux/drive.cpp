@@ -1,7 +1,11 @@
 #include "closed_loop/linux/drive.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "closed_loop/cia402/sim_drive.hpp"
 #include "firmware/cia402/cia402_master.hpp"
+#include "firmware/cia402/servo_drive.hpp"
 #include "hal/linux/socketcan.hpp"
 
 namespace jtf::closed_loop {
@@ -28,7 +32,7 @@ class CanopenDrive final : public Drive {
  public:
   CanopenDrive(SimJoint& joint, std::uint32_t cycle_ticks)
       : joint_(joint),
-        master_(master_bus_, master_config(cycle_ticks)),
+        master_(master_bus_, master_config(joint, cycle_ticks)),
         drive_(drive_bus_, joint.plant, drive_config(joint)),
         hal_{joint.bridge_adc, master_, master_} {}
 
@@ -41,21 +45,39 @@ class CanopenDrive final : public Drive {
 
   void tick() override {
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
-    master_.tick();
-    drive_.tick(period_s(joint_));
-    joint_.plant.advance(period_s(joint_));
+    jtf::cia402::drive_master_tick(master_, joint_.servo);  // the drive follows the servo
+    drive_tick();
+  }
+
+  bool stop(std::string& error) override {
+    master_.stop();
+    // The frames cross the kernel: give them up to 100 servo periods to arrive.
+    for (int i = 0; i < kStopPeriods; ++i) {
+      drive_tick();
+      if (drive_.nmt_state() == canopen::NmtState::kStopped) return true;
+      std::this_thread::sleep_for(std::chrono::duration<double>(period_s(joint_)));
+    }
+    error = "the drive did not reach NMT stopped";
+    return false;
   }
 
  private:
-  static jtf::cia402::MasterConfig master_config(std::uint32_t cycle_ticks) {
+  static jtf::cia402::MasterConfig master_config(const SimJoint& joint, std::uint32_t cycle_ticks) {
     jtf::cia402::MasterConfig c;
     c.cycle_ticks = cycle_ticks;
+    c.tick_rate_Hz = static_cast<std::uint32_t>(joint.servo.config.rate_Hz);  // its heartbeat
     return c;
   }
   static cia402::SimDriveConfig drive_config(const SimJoint& joint) {
     cia402::SimDriveConfig c;
     c.counts_per_rev = joint.servo.config.encoder.counts_per_rev;
     return c;
+  }
+
+  static constexpr int kStopPeriods = 100;
+  void drive_tick() {
+    drive_.tick(period_s(joint_));
+    joint_.plant.advance(period_s(joint_));
   }
 
   SimJoint& joint_;
