@@ -47,19 +47,17 @@ struct Recorder {
   }
 };
 
-// The dynamometer rig: the load is the hydraulic motor's coupling, no gravity, no payload.
-sim::PlantConfig dynamometer_plant(const RigConfig& rig) {
-  sim::PlantConfig p = rig.plant;
-  p.load.inertia_kgm2 = rig.dynamometer_inertia_kgm2;
-  p.load.mass_kg = 0.0;
-  return p;
-}
-
 // Start-up as on the rig: auto-zero with the motor off, then position mode holding theta = 0.
 void start(SimJoint& joint) {
   joint.run_autozero();
-  if (servo_set_mode(joint.servo, Mode::kPosition) != CommandResult::kOk)
-    throw ConfigError("servo refused position mode after the auto-zero");
+  if (servo_set_mode(joint.servo, Mode::kPosition) != CommandResult::kOk) {
+    std::string faults;
+    for (FaultBits bits = joint.servo.faults; bits != 0; bits &= static_cast<FaultBits>(bits - 1))
+      faults += std::string(faults.empty() ? "" : ", ") + to_string(fault_code(bits));
+    throw ConfigError("servo refused position mode after the auto-zero (faults: " +
+                      (faults.empty() ? std::string("none, not zeroed") : faults) +
+                      "): check the rig's load and sensor keys");
+  }
 }
 
 struct Reference {
@@ -167,6 +165,15 @@ ExperimentResult run_payload(const RigConfig& rig, const ExperimentOptions& o) {
   score.store(r);
   r.ticks = run.joint.servo.ticks;
   return r;
+}
+
+// The sensitivity dwell's two parts: settling, then the scored whole periods.
+double settle_s(double w, double seconds) {
+  return std::fmax(seconds > 0 ? seconds : 8.0, 3.0 * (2.0 * kPi / w));
+}
+double scored_s(double w) {
+  const double period = 2.0 * kPi / w;
+  return period * std::ceil(std::fmax(4.0, 2.0 * period) / period);
 }
 
 // Sine dwell at w: the dynamometer applies amplitude sin(w t); after settling, the Fourier

@@ -13,6 +13,7 @@
 #include "firmware/cia402/cia402_master.hpp"
 #include "firmware/config_check.hpp"
 #include "firmware/servo.hpp"
+#include "sim/plant.hpp"
 
 namespace jtf::closed_loop {
 namespace {
@@ -192,6 +193,13 @@ std::string yaml_key_of_servo_key(const std::string& key) {
 
 RigConfig default_rig_config() { return RigConfig{}; }
 
+sim::PlantConfig dynamometer_plant(const RigConfig& rig) {
+  sim::PlantConfig p = rig.plant;
+  p.load.inertia_kgm2 = rig.dynamometer_inertia_kgm2;
+  p.load.mass_kg = 0.0;
+  return p;
+}
+
 std::uint32_t drive_cycle_ticks(const RigConfig& rig) {
   const double servo_rate = static_cast<double>(rig.servo.rate_Hz);
   if (rig.drive_rate_Hz > 0.0)
@@ -207,6 +215,23 @@ std::uint32_t drive_cycle_ticks(const RigConfig& rig) {
 void check_rig_config(const RigConfig& c) {
   try {
     validate(c.plant);
+    // The plants the experiments build (the load, and the dynamometer in its place) must be
+    // ones the sim can integrate (sim::Plant's check).
+    const sim::Plant with_load(c.plant);
+    // The servo zeroes the sensor at rest: the link's weight (shear m g, bending
+    // m g axial_offset_m) must leave the bridge within the ADC's range there (a mass of 1e308
+    // saturated it, and the auto-zero then failed on adc_rail).
+    const double rest_V = with_load.bridge().output_V(with_load.sensor_wrench());
+    if (!(std::fabs(rest_V) < c.plant.sensor.adc_full_scale_V)) {
+      std::ostringstream why;
+      why << "the link's weight drives the torque sensor to " << rest_V
+          << " V at rest, beyond the ADC's +/-" << c.plant.sensor.adc_full_scale_V
+          << " V: the servo could not zero it";
+      fail("load.mass_kg", why.str());
+    }
+    if (std::isfinite(c.dynamometer_inertia_kgm2) && c.dynamometer_inertia_kgm2 > 0.0) {
+      const sim::Plant with_dynamometer(dynamometer_plant(c));
+    }
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }

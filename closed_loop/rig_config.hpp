@@ -40,6 +40,10 @@ std::uint32_t drive_cycle_ticks(const RigConfig& rig);
 
 RigConfig default_rig_config();
 
+// The dynamometer rig (disturbance and sensitivity experiments): the load replaced by the
+// hydraulic motor's coupling, dynamometer_inertia_kgm2, no gravity, no payload.
+sim::PlantConfig dynamometer_plant(const RigConfig& rig);
+
 // Merges the YAML text over `base`; throws ConfigError. `base` is not modified.
 RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base);
 RigConfig load_rig_config(const std::string& path, const RigConfig& base);

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace jtf::yaml {
 namespace {
@@ -16,12 +18,43 @@ std::string join(const std::string& path, const std::string& key) {
 
 void fail(const std::string& key, const std::string& why) { throw InputError(key + ": " + why); }
 
+namespace {
+
+// Every key of every map a plain scalar, and each once: yaml-cpp keeps a duplicate key
+// ({kp: 1, kp: 2}) and reads the first, and a map or a list as a key fails as "bad conversion".
+// Depth-first; yaml-cpp's parser bounds the nesting.
+void check_keys(const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_keys(node[i], path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar())
+      fail(path.empty() ? "yaml" : path, "a key must be a plain name, not a map or a list");
+    const std::string key = join(path, item.first.Scalar());
+    if (!seen.insert(item.first.Scalar()).second) fail(key, "duplicate key");
+    check_keys(item.second, key);
+  }
+}
+
+}  // namespace
+
 YAML::Node parse(const std::string& text, const std::string& where) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError((where.empty() ? "" : where + ": ") + "yaml: " + e.what());
   }
+  if (documents.size() > 1)
+    fail(where.empty() ? "yaml" : where,
+         "a second document (after ---): a configuration is one document");
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
+  check_keys(root, "");
+  return root;
 }
 
 std::string read_file(const std::string& path) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <stdexcept>
 
 #include "common/constants.hpp"
 
@@ -60,12 +62,35 @@ Plant::Plant(const PlantConfig& config)
   x_(l) = config.initial_theta_rad;
   x_next_ = x_;
   prepare(config.max_step_s);
+  check_rest_is_kept(r, l);
 
   gravity_lever_ = config.load.mass_kg * config.gravity_m_s2 * config.load.com_m;
   coulomb_vs2_ = config.rotor.coulomb_velocity_rad_s * config.rotor.coulomb_velocity_rad_s;
   counts_per_rev_ = static_cast<double>(config.encoder_counts_per_rev);
   encoder_counts_per_rad_ = counts_per_rev_ / (2.0 * jtf::kPi);
   prepare_adc();
+}
+
+void Plant::check_rest_is_kept(int r, int l) const {
+  // A joint at rest stays at rest: A maps the rigid offset (th_r = th_L, nothing moving) to 0
+  // exactly, so the exact Ad keeps it. The computed matrix exponential loses that when the
+  // plant's fastest dynamics are many orders faster than the sub-step (a rotor of 1e-20 kg·m² on
+  // the sensor's spring: a resting joint then ran away to 1e13 rad). Refused when one sub-step
+  // moves a joint resting at 1 rad by more than 1e-3 h (rad, rad/s, actuator state), i.e. a
+  // drift of 1e-3 per second.
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(x_.size());
+  rest(r) = 1.0;
+  rest(l) = 1.0;
+  const double drift = (discrete_.Ad * rest - rest).lpNorm<Eigen::Infinity>();
+  if (!(drift <= 1e-3 * prepared_h_)) {
+    const bool rotor_lighter = config_.rotor.inertia_kgm2 <= config_.load.inertia_kgm2;
+    std::ostringstream why;
+    why << (rotor_lighter ? "rotor.inertia_kgm2" : "load.inertia_kgm2")
+        << ": too light for sensor.stiffness_Nm_per_rad: the sim cannot integrate this plant "
+           "(one sub-step of sim.max_step_s moves a joint at rest by "
+        << drift << ", above 1e-3 max_step_s)";
+    throw std::invalid_argument(why.str());
+  }
 }
 
 void Plant::prepare(double h_s) {

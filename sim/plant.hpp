@@ -29,7 +29,9 @@ namespace jtf::sim {
 
 class Plant {
  public:
-  explicit Plant(const PlantConfig& config);  // validates; throws std::invalid_argument
+  // Validates, and refuses a plant its discretisation cannot integrate (a joint at rest must
+  // stay at rest: plant.cpp); throws std::invalid_argument naming the key.
+  explicit Plant(const PlantConfig& config);
 
   void set_motor_command(double tau_Md_Nm) { tau_Md_ = tau_Md_Nm; }
   void advance(double dt_s);  // whole sub-steps of at most max_step_s
@@ -58,6 +60,7 @@ class Plant {
 
  private:
   void prepare(double h_s);
+  void check_rest_is_kept(int rotor_angle, int load_angle) const;
   void step(double h_s);
   void prepare_adc();
   void anchor_adc(double theta_rad);

@@ -164,4 +164,28 @@ TEST(RigConfig, QChoiceReadsADesignQFile) {
   std::remove(path.c_str());
 }
 
+// Issue 10: what yaml-cpp takes silently is refused by the one reader (common/yaml_section).
+TEST(RigConfig, DuplicateKeysSecondDocumentsAndMapKeysAreRefused) {
+  expect_error("servo: {pid: {kp: 1, kp: 2}}\n", "servo.pid.kp");  // yaml-cpp read kp = 1
+  expect_error("load: {mass_kg: 3}\nload: {com_m: 0.1}\n", "load");
+  expect_error("servo: {pid: {kp: 1}}\n---\nload: {mass_kg: 2}\n", "yaml");
+  expect_error("servo: {? {kp: 1} : 2}\n", "servo");  // was yaml-cpp's "bad conversion"
+  expect_error("? [1, 2]\n: 3\n", "yaml");
+  EXPECT_EQ(parse("# only a comment\n").plant.load.mass_kg, 7.2);
+}
+
+// A plant the sim cannot integrate is refused by the key that makes it so: a rotor of
+// 1e-20 kg·m² on the 2.4e5 N·m/rad sensor (its discretisation moved a resting joint to 1e13 rad),
+// a link whose weight saturates the sensor at rest (the auto-zero then failed on adc_rail).
+// A light but integrable rotor (1e-3 kg·m²: a resting joint drifts 6e-9 per 0.1 ms step, far
+// within the 1e-7 bound) is accepted.
+TEST(RigConfig, APlantTheSimCannotIntegrateIsRefused) {
+  expect_error("rotor: {inertia_kgm2: 1.0e-20}\n", "rotor.inertia_kgm2");
+  expect_error("rotor: {inertia_kgm2: 1.0e-12}\n", "rotor.inertia_kgm2");
+  expect_error("load: {mass_kg: 1.0e308, com_m: 0}\n", "load.mass_kg");
+  expect_error("load: {mass_kg: 1.0e6, com_m: 0}\n", "load.mass_kg");
+  EXPECT_EQ(parse("rotor: {inertia_kgm2: 1.0e-3}\n").plant.rotor.inertia_kgm2, 1e-3);
+  EXPECT_EQ(parse("load: {mass_kg: 100, com_m: 0}\n").plant.load.mass_kg, 100.0);
+}
+
 }  // namespace
