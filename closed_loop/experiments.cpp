@@ -183,22 +183,19 @@ ExperimentResult run_sensitivity(const RigConfig& rig, const ExperimentOptions& 
   Score score;
   const auto hold = [](double) { return Reference{0.0, 0.0, 0.0}; };
   for (double w : o.freqs_rad_s) {
-    if (!(std::isfinite(w) && w > 0.0)) throw ConfigError("--freqs: each must be > 0 rad/s");
     sim::PlantConfig plant = dynamometer_plant(rig);
     plant.disturbance.kind = sim::DisturbanceKind::kSine;
     plant.disturbance.frequency_rad_s = w;
     plant.disturbance.start_s = autozero_seconds(rig.servo);
     Run run(rig, plant, r);
-    const double period = 2.0 * kPi / w;
-    run.follow(std::fmax(o.seconds > 0 ? o.seconds : 8.0, 3.0 * period), hold, nullptr);
+    run.follow(settle_s(w, o.seconds), hold, nullptr);
     std::complex<double> theta_w = 0.0, tau_w = 0.0;
     const Servo& servo = run.joint.servo;
-    run.follow(period * std::ceil(std::fmax(4.0, 2.0 * period) / period), hold, &score,
-               [&](double t) {
-                 const std::complex<double> e = std::polar(1.0, -w * t);
-                 theta_w += static_cast<double>(servo.theta_rad) * e;
-                 tau_w += static_cast<double>(servo.sensor.tau_joint_Nm) * e;
-               });
+    run.follow(scored_s(w), hold, &score, [&](double t) {
+      const std::complex<double> e = std::polar(1.0, -w * t);
+      theta_w += static_cast<double>(servo.theta_rad) * e;
+      tau_w += static_cast<double>(servo.sensor.tau_joint_Nm) * e;
+    });
     r.freq_rad_s.push_back(w);
     r.magnitude_rad_per_Nm.push_back(std::abs(theta_w) / std::abs(tau_w));
     r.ticks += servo.ticks;
@@ -215,11 +212,44 @@ void append_list(std::ostringstream& out, const char* key, const std::vector<dou
 
 }  // namespace
 
+double sensitivity_dwell_s(double w, double seconds) { return settle_s(w, seconds) + scored_s(w); }
+
+void check_sensitivity_freqs(const std::vector<double>& freqs, double seconds, float rate_Hz) {
+  const double nyquist_rad_s = kPi * static_cast<double>(rate_Hz);
+  double total_s = 0.0;
+  for (double w : freqs) {
+    std::ostringstream why;
+    why << "--freqs: " << w << " rad/s: ";
+    if (!(std::isfinite(w) && w > 0.0)) throw ConfigError(why.str() + "must be > 0 rad/s");
+    if (!(w < nyquist_rad_s)) {
+      why << "not below the servo's Nyquist frequency, " << nyquist_rad_s << " rad/s (pi rate_Hz)";
+      throw ConfigError(why.str());
+    }
+    const double dwell_s = sensitivity_dwell_s(w, seconds);
+    if (!(dwell_s <= kMaxSimSeconds)) {
+      why << "its dwell (settling, then whole periods) takes " << dwell_s << " s, above "
+          << kMaxSimSeconds << " s of simulated time; the lowest is " << 10.0 * kPi / kMaxSimSeconds
+          << " rad/s (5 periods)";
+      throw ConfigError(why.str());
+    }
+    total_s += dwell_s;
+  }
+  if (!(total_s <= kMaxSimSeconds)) {
+    std::ostringstream why;
+    why << "--freqs: the " << freqs.size() << " dwells take " << total_s << " s together, above "
+        << kMaxSimSeconds << " s of simulated time (fewer frequencies, or a shorter --seconds)";
+    throw ConfigError(why.str());
+  }
+}
+
 ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
                                 const ExperimentOptions& options) {
-  if (!(std::isfinite(options.seconds) && options.seconds >= 0.0 && options.seconds <= 3600.0))
+  if (!(std::isfinite(options.seconds) && options.seconds >= 0.0 &&
+        options.seconds <= kMaxSimSeconds))
     throw ConfigError("--seconds: must be in [0, 3600]");
   ExperimentResult r;
+  if (name == "sensitivity")
+    check_sensitivity_freqs(options.freqs_rad_s, options.seconds, rig.servo.rate_Hz);
   if (name == "disturbance")
     r = run_disturbance(rig, options);
   else if (name == "payload")
@@ -233,6 +263,16 @@ ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
 }
 
 std::string to_json(const ExperimentResult& r) {
+  // Valid JSON or none: a number that is not finite means the run diverged.
+  const auto finite = [](const char* key, double v) {
+    if (!std::isfinite(v))
+      throw ConfigError(std::string(key) + ": not finite: the simulation diverged (check the rig)");
+  };
+  finite("rms_error_rad", r.rms_error_rad);
+  finite("rms_link_error_rad", r.rms_link_error_rad);
+  finite("max_error_rad", r.max_error_rad);
+  finite("rms_tau_joint_Nm", r.rms_tau_joint_Nm);
+  for (double v : r.magnitude_rad_per_Nm) finite("magnitude_rad_per_Nm", v);
   std::ostringstream out;
   out.precision(9);
   out << "{\"experiment\": \"" << r.experiment << "\", \"rms_error_rad\": " << r.rms_error_rad
@@ -251,6 +291,12 @@ std::string to_json(const ExperimentResult& r) {
 void write_csv(const ExperimentResult& r, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw ConfigError(path + ": cannot write");
+  write_csv(r, out);
+  out.close();
+  if (!out) throw ConfigError(path + ": cannot write");
+}
+
+void write_csv(const ExperimentResult& r, std::ostream& out) {
   out.precision(9);
   out << "t,theta_ref,theta,theta_link,tau_joint,tau_motor_cmd,tau_disturbance\n";
   for (const TraceRow& row : r.trace)

@@ -55,10 +55,11 @@ StaticTestData run_static_test(const SensorConfig& sensor, const StaticTestConfi
 }
 
 HammerTestData run_hammer_test(const SensorConfig& sensor, const HammerTestConfig& test) {
-  if (!(test.inertia_kgm2 > 0.0) || !std::isfinite(test.inertia_kgm2))
-    throw std::invalid_argument("--inertia: must be > 0 kg·m²");
-  if (!(test.sample_rate_Hz > 0.0) || !(test.duration_s > 0.0))
-    throw std::invalid_argument("hammer test: rate and duration must be > 0");
+  if (!(test.inertia_kgm2 >= kMinDiskInertia_kgm2 && test.inertia_kgm2 <= kMaxDiskInertia_kgm2))
+    throw std::invalid_argument("--inertia: must be in [1e-6, 1000] kg·m²");
+  if (!(test.sample_rate_Hz > 0.0) || !(test.duration_s > 0.0) ||
+      !(test.sample_rate_Hz * test.duration_s <= 1e7))
+    throw std::invalid_argument("hammer test: rate and duration must be > 0, at most 1e7 samples");
   // One gauge pair (gauges 1 and 2) left in the bridge: torsion reads 2 c16 and bending about
   // the wing's axis reads through the pair's imbalance of c15 (section 4.2.2).
   SensorConfig one_pair = sensor;

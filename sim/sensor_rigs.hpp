@@ -36,6 +36,10 @@ struct StaticTestData {
 
 StaticTestData run_static_test(const SensorConfig& sensor, const StaticTestConfig& test);
 
+// The disk of the hammer test: a few grams of a thin disk to a tonne-metre squared (the JSON's
+// stiffnesses I w^2 stay finite; 1e308 gave inf).
+inline constexpr double kMinDiskInertia_kgm2 = 1e-6, kMaxDiskInertia_kgm2 = 1e3;
+
 struct HammerTestConfig {
   double inertia_kgm2 = 0.24;  // I_zz of the disk; I_xx = 0.5 I_zz
   double sample_rate_Hz = 3200.0;
@@ -50,7 +54,8 @@ struct HammerTestData {
   std::vector<double> t, output_V;
 };
 
-// Throws std::invalid_argument for a non-positive inertia, rate or duration.
+// Throws std::invalid_argument for an inertia outside [kMinDiskInertia_kgm2,
+// kMaxDiskInertia_kgm2], a non-positive rate or duration, or above 1e7 samples.
 HammerTestData run_hammer_test(const SensorConfig& sensor, const HammerTestConfig& test);
 
 }  // namespace jtf::sim

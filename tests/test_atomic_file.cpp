@@ -3,6 +3,7 @@
 // version one repeated letter, so a mix shows); the parent kills it after a random delay, 40
 // times, and reads what is there each time.
 #include "tools/lib/atomic_file.hpp"
+#include "tools/lib/input_error.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -75,6 +76,39 @@ TEST(AtomicFile, AKillDuringASaveLeavesTheOldOrTheNewFile) {
     replaced += text[0] != 'a';
   }
   EXPECT_GT(replaced, 0);  // the kills did land after some completed saves
+}
+
+// The tools' output files: nothing reaches the target until commit(); an uncommitted file
+// leaves neither the target nor a temporary; a device is written in place and its write error
+// (/dev/full: ENOSPC) fails commit().
+TEST(OutputFile, OnlyACommittedFileReplacesTheTarget) {
+  const std::string dir = testing::TempDir() + "/output_file";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/o.csv";
+  {
+    jtf::tools::OutputFile file("--csv", path);
+    file.stream() << "t\n1\n";
+  }  // destroyed uncommitted: a failed run
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  {
+    jtf::tools::OutputFile file("--csv", path);
+    file.stream() << "t\n2\n";
+    EXPECT_FALSE(std::filesystem::exists(path));
+    file.commit();
+  }
+  EXPECT_EQ(read_all(path), "t\n2\n");
+  EXPECT_THROW(jtf::tools::OutputFile("--svg", dir + "/missing/x.svg"), jtf::InputError);
+  EXPECT_THROW(jtf::tools::OutputFile("--svg", dir), jtf::InputError);  // a directory
+  try {
+    jtf::tools::OutputFile full("--csv", "/dev/full");
+    full.stream() << std::string(1 << 16, 'x');
+    full.commit();
+    FAIL() << "a write to /dev/full succeeded";
+  } catch (const jtf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--csv: /dev/full: cannot write", 0), 0u) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));  // written in place, not replaced
 }
 
 }  // namespace

@@ -107,4 +107,43 @@ TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {
   EXPECT_THROW(run_experiment("sensitivity", default_rig_config(), o), ConfigError);
 }
 
+// Issue 10: the sensitivity's frequencies are bounded by the run length (each dwell lasts at
+// least 5 periods, all together at most 3600 s of simulated time) and the servo's Nyquist
+// frequency (pi rate_Hz = 31416 rad/s at 10 kHz); nothing is run for a refused list.
+TEST(Sensitivity, FrequenciesAreBoundedByTheRunLengthAndNyquist) {
+  const float rate = 10000.0f;
+  for (double w : {1e-9, 1e-3, 1e308, 31416.0, -1.0, 0.0})
+    EXPECT_THROW(check_sensitivity_freqs({w}, 0.0, rate), ConfigError) << w;
+  EXPECT_NO_THROW(check_sensitivity_freqs({1.0, 5.0, 10.0}, 0.0, rate));
+  EXPECT_NO_THROW(check_sensitivity_freqs({31000.0}, 0.0, rate));
+  // 5 periods of the lowest frequency fit in 3600 s: 10 pi / 3600 = 0.00873 rad/s.
+  EXPECT_NO_THROW(check_sensitivity_freqs({0.0088}, 0.0, rate));
+  EXPECT_THROW(check_sensitivity_freqs({0.0087}, 0.0, rate), ConfigError);
+  EXPECT_NEAR(sensitivity_dwell_s(0.0088, 0.0), 5.0 * 2.0 * 3.14159265358979 / 0.0088, 1e-6);
+  EXPECT_NEAR(sensitivity_dwell_s(10.0, 0.0), 8.0 + 2.0 * 3.14159265358979 / 10.0 * 7.0, 1e-9);
+  // The total: 400 dwells of 31.4 s each at 1 rad/s.
+  EXPECT_THROW(check_sensitivity_freqs(std::vector<double>(400, 1.0), 0.0, rate), ConfigError);
+  ExperimentOptions o;
+  o.freqs_rad_s = {1e308};
+  try {
+    run_experiment("sensitivity", default_rig_config(), o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--freqs: ", 0), 0u) << e.what();
+  }
+}
+
+// Valid JSON or none: a result that is not finite throws instead of printing nan.
+TEST(Experiments, JsonRefusesNonFiniteResults) {
+  ExperimentResult r;
+  r.experiment = "payload";
+  EXPECT_NO_THROW(to_json(r));
+  r.rms_link_error_rad = std::nan("");
+  EXPECT_THROW(to_json(r), ConfigError);
+  r.rms_link_error_rad = 0.0;
+  r.freq_rad_s = {1.0};
+  r.magnitude_rad_per_Nm = {INFINITY};
+  EXPECT_THROW(to_json(r), ConfigError);
+}
+
 }  // namespace

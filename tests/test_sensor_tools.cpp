@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "common/constants.hpp"
 #include "sim/sensor_rigs.hpp"
+#include "tools/lib/csv.hpp"
 #include "tools/lib/input_error.hpp"
 #include "tools/sensor/sensor_analysis.hpp"
 
@@ -102,6 +104,36 @@ TEST(Efficiency, ReproducesTable1) {
   EXPECT_NEAR(rows[0].efficiency_V_per_rad, 1.55e3, 0.01e3);  // B
   EXPECT_NEAR(rows[1].efficiency_V_per_rad, 1.45e3, 0.01e3);  // C
   EXPECT_NEAR(rows[2].efficiency_V_per_rad, 7.2e3, 1e-9);     // E: 30 mV/N·m x 2.4e5
+}
+
+// The CSV reader (tools/lib/csv): a subnormal is a number (it was "not a number"), a value beyond
+// a double's range is said to be so, rows out of time order and samples beyond the ADC's range
+// are refused naming the file's line.
+TEST(Csv, NumbersOrderAndRangeAreCheckedNamingTheLine) {
+  const auto read = [](const std::string& text) {
+    std::istringstream in(text);
+    return read_csv(in, "x.csv");
+  };
+  const CsvTable t = read("t,output_V\n0,1e-320\n\n0.1,-2\n");
+  EXPECT_EQ(t.column("output_V")[0], 1e-320);
+  EXPECT_EQ(t.where(1), "x.csv:4");  // the blank line is skipped, the line numbers kept
+  const auto expect_message = [&](const std::string& text, const std::string& message) {
+    try {
+      const CsvTable table = read(text);
+      table.require_increasing("t");
+      table.require_within("output_V", 20.48, "the ADC's input range");
+      FAIL() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
+    }
+  };
+  expect_message("t,output_V\n0,1e400\n",
+                 "x.csv:2: column 'output_V': '1e400' is beyond the range");
+  expect_message("t,output_V\n0,x1\n", "x.csv:2: column 'output_V': 'x1' is not a number");
+  expect_message("t,output_V\n0,1\n0.2,1\n0.1,1\n", "x.csv:4: column 't': 0.1 after 0.2");
+  expect_message("t,output_V\n0,1\n0,1\n", "x.csv:3: column 't'");
+  expect_message("t,output_V\n0,1\n0.1,1e200\n", "x.csv:3: column 'output_V': 1e+200 is beyond");
+  expect_message("t,output_V\n0,1\n0.1,nan\n", "x.csv:3: column 'output_V': NaN or Inf");
 }
 
 }  // namespace

@@ -58,6 +58,12 @@ closed_loop::RigConfig with_designed_q(const closed_loop::RigConfig& rig,
 }
 
 AutotuneResult autotune(const closed_loop::RigConfig& rig, const AutotuneOptions& o) {
+  // Each option by its own name (run_experiment would blame --seconds).
+  if (!(o.ident_seconds >= 10.0 && o.ident_seconds <= closed_loop::kMaxSimSeconds))
+    throw InputError("--ident-seconds: must be in [10, 3600] s");
+  if (!(o.ident_bandwidth_Hz > 0.0 && o.ident_bandwidth_Hz <= 100.0))
+    throw InputError("--ident-bandwidth-Hz: must be in (0, 100] Hz");
+  if (o.order_g < 1 || o.order_g > 8) throw InputError("--order-g: must be in [1, 8]");
   AutotuneResult r;
   // 1. The two identification runs on the dynamometer, Q = 0 and Q = 1 (section 7.4).
   closed_loop::RigConfig ident_rig = rig;

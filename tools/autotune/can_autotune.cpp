@@ -100,6 +100,9 @@ void write_q(JointLink& link, const BiquadCascade& q) {
 }  // namespace
 
 CanAutotuneResult autotune_over_can(const CanAutotuneOptions& o) {
+  if (!(o.seconds >= 1.0 && o.seconds <= 3600.0))
+    throw InputError("--seconds: must be in [1, 3600] s (each recording over CAN)");
+  if (o.order_g < 1 || o.order_g > 8) throw InputError("--order-g: must be in [1, 8]");
   CanAutotuneResult r;
   JointLink link(o);
   const double servo_rate = link.read(Param::kServoRate);

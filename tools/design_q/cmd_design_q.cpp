@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "tools/design_q/design_q.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
+#include "tools/lib/atomic_file.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -18,7 +20,7 @@ struct DesignQOptions {
   std::string spec_path, out_path, svg_path;
 };
 
-void write_plot(const std::string& path, const DesignSpec& spec, const QDesign& d) {
+void write_plot(std::ostream& out, const DesignSpec& spec, const QDesign& d) {
   std::vector<double> log_w;
   Series designed{"Q designed", {}}, off{"Q = 0", {}}, one{"Q = 1", {}}, q_mag{"|Q|", {}},
       cost{"designed Q", {}}, cost_off{"Q = 0", {}}, cost_one{"Q = 1", {}}, gamma{"gamma", {}};
@@ -34,7 +36,7 @@ void write_plot(const std::string& path, const DesignSpec& spec, const QDesign& 
     cost_one.y.push_back(weighted_cost(spec.h, spec.w1, spec.w2, {{1.0}, {1.0}}, w));
     gamma.y.push_back(d.hinf.gamma);
   }
-  write_svg_plot(path, "jtf design-q: x axis is log10(w [rad/s])", log_w,
+  write_svg_plot(out, "jtf design-q: x axis is log10(w [rad/s])", log_w,
                  {{"|chi| = |HQ - 1| [dB]", {designed, off, one}},
                   {"|Q| [dB]", {q_mag}},
                   {"eq. 28 cost", {cost, cost_off, cost_one, gamma}}});
@@ -45,14 +47,14 @@ int run(const DesignQOptions& o) {
   const QDesign design = design_q(spec);
   const std::string yaml = q_yaml(spec, design);
   const std::string json = design_json(spec, design);
-  // Everything is checked; the plot first, then Q.yaml (the plot is removed if that fails).
-  if (!o.svg_path.empty()) write_plot(o.svg_path, spec, design);
-  try {
-    write_q_file(o.out_path, yaml);
-  } catch (...) {
-    if (!o.svg_path.empty()) std::remove(o.svg_path.c_str());
-    throw;
-  }
+  // Everything is checked; both files written as temporaries, then put in place.
+  OutputFile out("--out", o.out_path);
+  std::optional<OutputFile> svg;
+  if (!o.svg_path.empty()) svg.emplace("--svg", o.svg_path);
+  out.stream() << yaml;
+  if (svg) write_plot(svg->stream(), spec, design);
+  out.commit();
+  if (svg) svg->commit();
   std::cout << json << std::endl;
   return 0;
 }

@@ -8,6 +8,7 @@
 #include "tools/ident/ident.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
+#include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
 
 namespace jtf::tools {
@@ -31,7 +32,7 @@ double unwrap(double degrees, const std::vector<double>& previous) {
 
 // Data against fit over the bins from the lowest to the highest band edge of H and G; the plot's
 // x axis is linear, so it is given log10(w).
-void write_bode(const IdentResult& r, const std::string& path) {
+void write_bode(const IdentResult& r, std::ostream& out) {
   std::size_t first = r.freq_rad_s.size(), last = 0;
   for (std::size_t k = 0; k < r.freq_rad_s.size(); ++k)
     if (r.band_g[k] || r.band_h[k]) first = std::min(first, k), last = k;
@@ -53,7 +54,7 @@ void write_bode(const IdentResult& r, const std::string& path) {
     c0.y.push_back(r.coherence_q0[k]);
     c1.y.push_back(r.coherence_q1[k]);
   }
-  write_svg_plot(path, "jtf ident: data vs fit; x = log10(w [rad/s]), not t", x,
+  write_svg_plot(out, "jtf ident: data vs fit; x = log10(w [rad/s]), not t", x,
                  {{"|H| [dB]", {h_data, h_fit}},
                   {"arg H [deg]", {h_phase_data, h_phase_fit}},
                   {"|G| [dB rad/N·m]", {g_data, g_fit}},
@@ -64,8 +65,13 @@ int run_ident(const IdentCli& cli) {
   ident::RunSeries q0 = ident::run_series_from_csv(read_csv(cli.q0_path));
   ident::RunSeries q1 = ident::run_series_from_csv(read_csv(cli.q1_path));
   const IdentResult result = ident::identify(q0, q1, cli.options);  // validates everything
-  if (!cli.svg_path.empty()) write_bode(result, cli.svg_path);
-  std::cout << ident::to_json(result, cli.options) << std::endl;
+  const std::string json = ident::to_json(result, cli.options);
+  if (!cli.svg_path.empty()) {
+    OutputFile svg("--svg", cli.svg_path);
+    write_bode(result, svg.stream());
+    svg.commit();
+  }
+  std::cout << json << std::endl;
   return 0;
 }
 

@@ -83,6 +83,15 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  // Bounded waits: a NaN or a negative one would return at once or never.
+  if (!(timeout_s > 0.0 && timeout_s <= 60.0)) {
+    std::cerr << "error: --timeout: must be in (0, 60] s\n";
+    return 2;
+  }
+  if (!(seconds >= 0.0 && seconds <= 1.0e6)) {
+    std::cerr << "error: monitor --seconds: must be in [0, 1e6] s (0: until interrupted)\n";
+    return 2;
+  }
   if (*decode) {
     std::string line;
     hal::CanFrame frame;

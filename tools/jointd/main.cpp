@@ -9,6 +9,7 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include "closed_loop/linux/drive.hpp"
 #include "closed_loop/rig_config.hpp"
@@ -64,6 +65,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  // A run of at most kMaxSeconds (0: until SIGINT/SIGTERM): -1, NaN or 1e9 ran forever.
+  constexpr double kMaxSeconds = 1.0e6;
+  for (const auto& [option, value] :
+       {std::pair{"--seconds", seconds}, std::pair{"--measure-jitter", jitter_seconds}}) {
+    if (!(value >= 0.0 && value <= kMaxSeconds)) {
+      std::cerr << "error: " << option << ": must be in [0, 1e6] s (0: until stopped)\n";
+      return 2;
+    }
   }
   if (jitter_seconds > 0.0) seconds = jitter_seconds;
 

@@ -1,10 +1,12 @@
 // `jtf sim <experiment>`: one of the chapter's experiments on the simulated joint, a JSON summary
 // on stdout; `jtf demo`: all of them with and without JTF, a table, CSVs and SVG plots.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "closed_loop/experiments.hpp"
@@ -12,6 +14,7 @@
 #include "sim/sensor_rigs.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
+#include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
 
 namespace jtf::tools {
@@ -40,7 +43,7 @@ std::vector<double> parse_freqs(const std::string& text) {
   return freqs;
 }
 
-void write_plot(const ExperimentResult& r, const std::string& path, const std::string& title) {
+void write_plot(const ExperimentResult& r, std::ostream& out, const std::string& title) {
   std::vector<double> t, ref, theta, err, tau_j, tau_cmd, tau_d;
   for (const TraceRow& row : r.trace) {
     t.push_back(row.t);
@@ -52,7 +55,7 @@ void write_plot(const ExperimentResult& r, const std::string& path, const std::s
     tau_d.push_back(row.tau_disturbance);
   }
   jtf::tools::write_svg_plot(
-      path, title, t,
+      out, title, t,
       {{"angle [rad]", {{"theta_ref", ref}, {"theta", theta}}},
        {"error [rad]", {{"theta_ref - theta", err}}},
        {"torque [N·m]", {{"tau_joint", tau_j}, {"tau_motor_cmd", tau_cmd}, {"tau_dist", tau_d}}}});
@@ -72,8 +75,11 @@ int run_demo(const RigConfig& rig, const std::string& out_dir) {
     for (const std::string& q : {std::string("off"), std::string("one")}) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
       const std::string stem = out_dir + "/" + name + "_q_" + q;
-      write_csv(r, stem + ".csv");
-      write_plot(r, stem + ".svg", name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
+      OutputFile csv("--out", stem + ".csv"), svg("--out", stem + ".svg");
+      write_csv(r, csv.stream());
+      write_plot(r, svg.stream(), name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
+      csv.commit();
+      svg.commit();
       std::printf("%-12s %-5s %16.6f %19.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
                   r.rms_error_rad, r.rms_link_error_rad, r.max_error_rad,
                   static_cast<unsigned>(r.faults));
@@ -93,23 +99,65 @@ int run_demo(const RigConfig& rig, const std::string& out_dir) {
 
 struct SimOptions {
   std::string experiment, config_path, q_choice, csv_path, svg_path, freqs_text = "1,5,10";
-  std::string out_dir = "out";
+  std::string out_dir = "out", seed_text;
   double seconds = 0.0;
   double inertia_kgm2 = 0.24;
-  std::int64_t seed = -1;
+};
+
+// --seed: a whole number of 64 bits at most (not clamped), or none (the config's seed).
+std::optional<std::uint64_t> parse_seed(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  std::uint64_t seed = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (error != std::errc() || end != text.data() + text.size())
+    throw ConfigError(
+        "--seed: must be a whole number in [0, 18446744073709551615] (64 bits), got '" + text +
+        "'");
+  return seed;
+}
+
+// --seconds of the sensor rigs: the test's duration. The static test's 2000 points are spread
+// over it; the hammer test samples at 3.2 kHz and needs the modal analysis's 0.5 s window.
+double rig_seconds(const SimOptions& o, double low_s, double high_s, double default_s) {
+  if (o.seconds == 0.0) return default_s;
+  if (!(std::isfinite(o.seconds) && o.seconds >= low_s && o.seconds <= high_s)) {
+    std::ostringstream why;
+    why << "--seconds: must be in [" << low_s << ", " << high_s << "] s for sim " << o.experiment
+        << " (0: " << default_s << " s)";
+    throw ConfigError(why.str());
+  }
+  return o.seconds;
+}
+
+// The output files of a run, opened (as temporaries) before it and put in place after it.
+struct SimOutputs {
+  std::optional<OutputFile> csv, svg;
+  explicit SimOutputs(const SimOptions& o) {
+    if (!o.csv_path.empty()) csv.emplace("--csv", o.csv_path);
+    if (!o.svg_path.empty()) svg.emplace("--svg", o.svg_path);
+  }
+  void commit() {
+    if (csv) csv->commit();
+    if (svg) svg->commit();
+  }
 };
 
 // The sensor rigs of section 4.2: their CSVs are what `jtf sensor calibrate / modal` read.
 int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
   const SensorConfig& sensor = rig.plant.sensor;
+  if (!o.svg_path.empty()) throw ConfigError("--svg: sim " + o.experiment + " writes no plot");
+  const std::optional<std::uint64_t> seed = parse_seed(o.seed_text);
   if (o.experiment == "static") {
     StaticTestConfig test;
-    if (o.seed >= 0) test.seed = static_cast<std::uint64_t>(o.seed);
+    test.duration_s = rig_seconds(o, 1.0, kMaxSimSeconds, test.duration_s);
+    if (seed) test.seed = *seed;
+    SimOutputs outputs(o);
     const StaticTestData d = run_static_test(sensor, test);
-    if (!o.csv_path.empty())
-      jtf::tools::write_csv(o.csv_path,
+    if (outputs.csv)
+      jtf::tools::write_csv(outputs.csv->stream(),
                             {"t", "applied_torque_Nm", "applied_bending_Nm", "output_V"},
                             {d.t, d.applied_torque_Nm, d.applied_bending_Nm, d.output_V});
+    outputs.commit();
     std::cout << "{\"experiment\": \"static\", \"points\": " << d.t.size()
               << ", \"full_scale_Nm\": " << test.full_scale_Nm
               << ", \"bending_full_scale_Nm\": " << test.bending_full_scale_Nm << "}" << std::endl;
@@ -117,14 +165,18 @@ int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
   }
   HammerTestConfig test;
   test.inertia_kgm2 = o.inertia_kgm2;
-  if (o.seed >= 0) test.seed = static_cast<std::uint64_t>(o.seed);
+  test.duration_s = rig_seconds(o, 0.5, 60.0, test.duration_s);
+  if (seed) test.seed = *seed;
+  SimOutputs outputs(o);
   HammerTestData d;
   try {
     d = run_hammer_test(sensor, test);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
-  if (!o.csv_path.empty()) jtf::tools::write_csv(o.csv_path, {"t", "output_V"}, {d.t, d.output_V});
+  if (outputs.csv)
+    jtf::tools::write_csv(outputs.csv->stream(), {"t", "output_V"}, {d.t, d.output_V});
+  outputs.commit();
   std::cout << "{\"experiment\": \"hammer\", \"points\": " << d.t.size()
             << ", \"sample_rate_Hz\": " << test.sample_rate_Hz
             << ", \"inertia_kgm2\": " << test.inertia_kgm2 << "}" << std::endl;
@@ -143,12 +195,15 @@ int run_sim(const SimOptions& o) {
   if (!o.q_choice.empty()) rig = rig_with_q(rig, o.q_choice);
   ExperimentOptions options;
   options.seconds = o.seconds;
-  if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
+  options.seed = parse_seed(o.seed_text);
   options.freqs_rad_s = parse_freqs(o.freqs_text);
+  SimOutputs outputs(o);  // a path that cannot be written fails here, before the run
   const ExperimentResult r = run_experiment(o.experiment, rig, options);
-  if (!o.csv_path.empty()) write_csv(r, o.csv_path);
-  if (!o.svg_path.empty()) write_plot(r, o.svg_path, o.experiment);
-  std::cout << to_json(r) << std::endl;
+  const std::string json = to_json(r);  // throws if the run diverged
+  if (outputs.csv) write_csv(r, outputs.csv->stream());
+  if (outputs.svg) write_plot(r, outputs.svg->stream(), o.experiment);
+  outputs.commit();
+  std::cout << json << std::endl;
   return 0;
 }
 
@@ -164,7 +219,7 @@ void add_sim_commands(CLI::App& app, Action& action) {
   sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
   sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
   sim->add_option("--seconds", o->seconds, "duration (0: the experiment's default)");
-  sim->add_option("--seed", o->seed, "disturbance seed");
+  sim->add_option("--seed", o->seed_text, "disturbance seed (0 .. 2^64 - 1)");
   sim->add_option("--csv", o->csv_path, "write the trace as CSV");
   sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG");
   sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <stdexcept>
+#include <cstdio>
 
 namespace jtf::tools {
 namespace {
@@ -19,10 +18,8 @@ std::string fmt(double v) {
 
 }  // namespace
 
-void write_svg_plot(const std::string& path, const std::string& title, const std::vector<double>& t,
+void write_svg_plot(std::ostream& out, const std::string& title, const std::vector<double>& t,
                     const std::vector<Panel>& panels) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
   const double height = kTop + static_cast<double>(panels.size()) * (kPanelHeight + kGap);
   out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << height
       << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "

@@ -1,5 +1,6 @@
 // A small SVG line plot: stacked panels sharing the time axis, a few series each.
 #pragma once
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,8 @@ struct Panel {
   std::vector<Series> series;
 };
 
-// Writes an SVG with one panel per entry, x = t. Throws std::runtime_error if it cannot write.
-void write_svg_plot(const std::string& path, const std::string& title, const std::vector<double>& t,
+// Writes an SVG with one panel per entry, x = t (to an OutputFile's stream: atomic_file.hpp).
+void write_svg_plot(std::ostream& out, const std::string& title, const std::vector<double>& t,
                     const std::vector<Panel>& panels);
 
 }  // namespace jtf::tools

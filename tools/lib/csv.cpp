@@ -1,9 +1,13 @@
 #include "tools/lib/csv.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "tools/lib/atomic_file.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
@@ -22,6 +26,29 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
+std::string text_of(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+// A field as a double: the whole field must be a number. A value that underflows (1e-320, a
+// subnormal, or below it) is a number and is taken as strtod rounds it; one that overflows
+// (1e400) is beyond a double's range.
+double parse_field(const std::string& field, const std::string& where) {
+  const char* begin = field.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = field.empty() ? 0.0 : std::strtod(begin, &end);
+  if (field.empty() || end != begin + field.size() || std::isspace(field[0]))
+    throw InputError(where + "'" + field + "' is not a number");
+  if (errno == ERANGE && std::fabs(v) > 1.0)
+    throw InputError(where + "'" + field + "' is beyond the range of a double");
+  if (!std::isfinite(v)) throw InputError(where + "NaN or Inf");
+  return v;
+}
+
 }  // namespace
 
 const std::vector<double>& CsvTable::column(const std::string& name) const {
@@ -30,9 +57,44 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
   throw InputError(path + ": missing column '" + name + "'");
 }
 
+std::string CsvTable::where(std::size_t row) const {
+  return path + ":" + std::to_string(row < line_of_row.size() ? line_of_row[row] : 0);
+}
+
+void CsvTable::require_increasing(const std::string& name) const {
+  const std::vector<double>& c = column(name);
+  for (std::size_t i = 1; i < c.size(); ++i)
+    if (!(c[i] > c[i - 1]))
+      throw InputError(where(i) + ": column '" + name + "': " + text_of(c[i]) + " after " +
+                       text_of(c[i - 1]) + ": the rows are not in increasing order");
+}
+
+void CsvTable::require_within(const std::string& name, double bound,
+                              const std::string& what) const {
+  const std::vector<double>& c = column(name);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (!(std::fabs(c[i]) <= bound))
+      throw InputError(where(i) + ": column '" + name + "': " + text_of(c[i]) + " is beyond " +
+                       what + " (+/-" + text_of(bound) + ")");
+}
+
 CsvTable read_csv(const std::string& path) {
+  // A regular file of bounded size only: /dev/zero would be read forever, a huge file would fill
+  // the memory.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) throw InputError(path + ": cannot open");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path + ": not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) throw InputError(path + ": cannot open");
+  if (size > kMaxCsvBytes)
+    throw InputError(path + ": larger than " + std::to_string(kMaxCsvBytes) + " bytes");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
+  return read_csv(in, path);
+}
+
+CsvTable read_csv(std::istream& in, const std::string& path) {
   CsvTable table;
   table.path = path;
   std::string line;
@@ -46,29 +108,16 @@ CsvTable read_csv(const std::string& path) {
     if (fields.size() != table.names.size())
       throw InputError(where + ": " + std::to_string(fields.size()) + " fields, header has " +
                        std::to_string(table.names.size()));
-    for (std::size_t j = 0; j < fields.size(); ++j) {
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(fields[j], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != fields[j].size())
-        throw InputError(where + ": column '" + table.names[j] + "': '" + fields[j] +
-                         "' is not a number");
-      if (!std::isfinite(v))
-        throw InputError(where + ": column '" + table.names[j] + "': NaN or Inf");
-      table.columns[j].push_back(v);
-    }
+    for (std::size_t j = 0; j < fields.size(); ++j)
+      table.columns[j].push_back(
+          parse_field(fields[j], where + ": column '" + table.names[j] + "': "));
+    table.line_of_row.push_back(line_no);
   }
   return table;
 }
 
-void write_csv(const std::string& path, const std::vector<std::string>& names,
+void write_csv(std::ostream& out, const std::vector<std::string>& names,
                const std::vector<std::vector<double>>& columns) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write");
   out.precision(10);
   for (std::size_t j = 0; j < names.size(); ++j) out << (j ? "," : "") << names[j];
   out << '\n';
@@ -77,6 +126,14 @@ void write_csv(const std::string& path, const std::vector<std::string>& names,
     for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << columns[j][i];
     out << '\n';
   }
+}
+
+void write_csv(const std::string& option, const std::string& path,
+               const std::vector<std::string>& names,
+               const std::vector<std::vector<double>>& columns) {
+  OutputFile file(option, path);
+  write_csv(file.stream(), names, columns);
+  file.commit();
 }
 
 }  // namespace jtf::tools

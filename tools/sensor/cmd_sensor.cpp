@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/yaml_section.hpp"
+#include "sim/plant_config.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/lib/csv.hpp"
 #include "tools/lib/input_error.hpp"
@@ -23,7 +24,10 @@ struct SensorOptions {
   std::int64_t seed = 1;
 };
 
+// A JSON number: valid or none (a NaN or an Inf is no JSON: the run fails instead).
 std::string num(double v) {
+  if (!std::isfinite(v))
+    throw InputError("output: a result is not finite (check the inputs' magnitudes)");
   std::ostringstream out;
   out.precision(9);
   out << v;
@@ -66,78 +70,92 @@ int run_decouple(const SensorOptions& o) {
   for (std::size_t j = 0; j < 5; ++j)
     decoupled = decoupled && std::fabs(w[j]) <= 1e-12 * std::fabs(w[5]);
   static const char* const kNames[5] = {"fx", "fy", "fz", "mx", "my"};
-  std::cout << "{\"layout\": \"" << layout.name << "\", \"gauges\": " << layout.sign_vector.size()
-            << ", \"w\": [";
-  for (std::size_t j = 0; j < 6; ++j) std::cout << (j ? ", " : "") << num(w[j]);
-  std::cout << "], \"decoupled\": " << (decoupled ? "true" : "false");
+  std::ostringstream json;
+  json << "{\"layout\": \"" << layout.name << "\", \"gauges\": " << layout.sign_vector.size()
+       << ", \"w\": [";
+  for (std::size_t j = 0; j < 6; ++j) json << (j ? ", " : "") << num(w[j]);
+  json << "], \"decoupled\": " << (decoupled ? "true" : "false");
   if (layout.name == "four_gauge")  // eq. 2 with section 3.1's C: w6 = 4 c16
-    std::cout << ", \"w6_over_c16\": " << num(w[5] / -layout.sensitivity_matrix[0][5]);
-  std::cout << ", \"spread\": " << num(o.spread) << ", \"trials\": " << o.trials
-            << ", \"cross_sensitivity_pct\": {";
+    json << ", \"w6_over_c16\": " << num(w[5] / -layout.sensitivity_matrix[0][5]);
+  json << ", \"spread\": " << num(o.spread) << ", \"trials\": " << o.trials
+       << ", \"cross_sensitivity_pct\": {";
   for (std::size_t j = 0; j < 5; ++j)
-    std::cout << (j ? ", " : "") << "\"" << kNames[j]
-              << "\": {\"median\": " << num(stats.median_pct[j])
-              << ", \"p95\": " << num(stats.p95_pct[j]) << "}";
-  std::cout << "}}" << std::endl;
+    json << (j ? ", " : "") << "\"" << kNames[j] << "\": {\"median\": " << num(stats.median_pct[j])
+         << ", \"p95\": " << num(stats.p95_pct[j]) << "}";
+  json << "}}";
+  std::cout << json.str() << std::endl;
   return 0;
+}
+
+// The rig's bridge ADC (sim::SensorConfig's, +/-20.48 V): a sample beyond it is no reading.
+void require_adc_range(const CsvTable& table) {
+  table.require_within("output_V", sim::SensorConfig{}.adc_full_scale_V, "the ADC's input range");
 }
 
 int run_calibrate(const SensorOptions& o) {
   const CsvTable table = read_csv(o.csv_path);
+  table.require_increasing("t");
+  require_adc_range(table);
   const Calibration c = calibrate(table.column("applied_torque_Nm"),
                                   table.column("applied_bending_Nm"), table.column("output_V"));
-  std::cout << "{\"sensitivity_mV_per_Nm\": " << num(c.sensitivity_mV_per_Nm)
-            << ", \"offset_V\": " << num(c.offset_V)
-            << ", \"nonlinearity_pct_fs\": " << num(c.nonlinearity_pct_fs)
-            << ", \"hysteresis_pct_fs\": " << num(c.hysteresis_pct_fs)
-            << ", \"cross_sensitivity_pct\": " << num(c.cross_sensitivity_pct)
-            << ", \"sensor_gain_Nm_per_V\": " << num(1e3 / c.sensitivity_mV_per_Nm)
-            << ", \"full_scale_Nm\": " << num(c.full_scale_Nm)
-            << ", \"torsion_points\": " << c.torsion_points
-            << ", \"bending_points\": " << c.bending_points << "}" << std::endl;
+  std::ostringstream json;
+  json << "{\"sensitivity_mV_per_Nm\": " << num(c.sensitivity_mV_per_Nm)
+       << ", \"offset_V\": " << num(c.offset_V)
+       << ", \"nonlinearity_pct_fs\": " << num(c.nonlinearity_pct_fs)
+       << ", \"hysteresis_pct_fs\": " << num(c.hysteresis_pct_fs)
+       << ", \"cross_sensitivity_pct\": " << num(c.cross_sensitivity_pct)
+       << ", \"sensor_gain_Nm_per_V\": " << num(1e3 / c.sensitivity_mV_per_Nm)
+       << ", \"full_scale_Nm\": " << num(c.full_scale_Nm)
+       << ", \"torsion_points\": " << c.torsion_points
+       << ", \"bending_points\": " << c.bending_points << "}";
+  std::cout << json.str() << std::endl;
   return 0;
 }
 
 int run_modal(const SensorOptions& o) {
   const CsvTable table = read_csv(o.csv_path);
+  table.require_increasing("t");
+  require_adc_range(table);
   const std::vector<double>& t = table.column("t");
   const std::vector<double>& v = table.column("output_V");
   if (t.size() >= 2 && std::fabs((t[1] - t[0]) * o.fs_Hz - 1.0) > 1e-3)
     throw InputError(o.csv_path + ": sample spacing " + num(t[1] - t[0]) +
                      " s does not match --fs");
   const std::vector<Mode> modes = modal_analysis(v, o.fs_Hz, o.inertia_kgm2);
-  std::cout << "{\"modes\": [";
+  std::ostringstream json;
+  json << "{\"modes\": [";
   for (std::size_t i = 0; i < modes.size(); ++i)
-    std::cout << (i ? ", " : "") << "{\"freq_Hz\": " << num(modes[i].freq_Hz)
-              << ", \"stiffness_Nm_per_rad\": " << num(modes[i].stiffness_Nm_per_rad)
-              << ", \"axis\": \"" << modes[i].axis << "\"}";
-  std::cout << "], \"inertia_kgm2\": " << num(o.inertia_kgm2) << "}" << std::endl;
+    json << (i ? ", " : "") << "{\"freq_Hz\": " << num(modes[i].freq_Hz)
+         << ", \"stiffness_Nm_per_rad\": " << num(modes[i].stiffness_Nm_per_rad) << ", \"axis\": \""
+         << modes[i].axis << "\"}";
+  json << "], \"inertia_kgm2\": " << num(o.inertia_kgm2) << "}";
+  std::cout << json.str() << std::endl;
   return 0;
 }
 
 int run_efficiency(const SensorOptions& o) {
-  std::cout << "{\"table\": [";
+  // Every input checked before anything is printed.
+  const bool given = o.sensitivity_mV_per_Nm != 0.0 || o.stiffness_Nm_per_rad != 0.0;
+  if (given && (!(o.sensitivity_mV_per_Nm > 0.0) || !(o.stiffness_Nm_per_rad > 0.0) ||
+                !std::isfinite(o.sensitivity_mV_per_Nm * o.stiffness_Nm_per_rad)))
+    throw InputError("--sensitivity-mV-per-Nm and --stiffness-Nm-per-rad: both > 0");
+  std::ostringstream json;
+  json << "{\"table\": [";
   const std::vector<EfficiencyRow> rows = table1();
   for (std::size_t i = 0; i < rows.size(); ++i)
-    std::cout << (i ? ", " : "") << "{\"sensor\": \"" << rows[i].sensor
-              << "\", \"sensitivity_mV_per_Nm\": " << num(rows[i].sensitivity_mV_per_Nm)
-              << ", \"torsional_stiffness_Nm_per_rad\": "
-              << num(rows[i].torsional_stiffness_Nm_per_rad)
-              << ", \"efficiency_V_per_rad\": " << num(rows[i].efficiency_V_per_rad) << "}";
-  std::cout << "]";
-  const bool given = o.sensitivity_mV_per_Nm != 0.0 || o.stiffness_Nm_per_rad != 0.0;
-  if (given) {
-    if (!(o.sensitivity_mV_per_Nm > 0.0) || !(o.stiffness_Nm_per_rad > 0.0) ||
-        !std::isfinite(o.sensitivity_mV_per_Nm * o.stiffness_Nm_per_rad))
-      throw InputError("--sensitivity-mV-per-Nm and --stiffness-Nm-per-rad: both > 0");
-    std::cout << ", \"given\": {\"sensitivity_mV_per_Nm\": " << num(o.sensitivity_mV_per_Nm)
-              << ", \"torsional_stiffness_Nm_per_rad\": " << num(o.stiffness_Nm_per_rad)
-              << ", \"efficiency_V_per_rad\": "
-              << num(structure_efficiency_V_per_rad(o.sensitivity_mV_per_Nm,
-                                                    o.stiffness_Nm_per_rad))
-              << "}";
-  }
-  std::cout << "}" << std::endl;
+    json << (i ? ", " : "") << "{\"sensor\": \"" << rows[i].sensor
+         << "\", \"sensitivity_mV_per_Nm\": " << num(rows[i].sensitivity_mV_per_Nm)
+         << ", \"torsional_stiffness_Nm_per_rad\": " << num(rows[i].torsional_stiffness_Nm_per_rad)
+         << ", \"efficiency_V_per_rad\": " << num(rows[i].efficiency_V_per_rad) << "}";
+  json << "]";
+  if (given)
+    json << ", \"given\": {\"sensitivity_mV_per_Nm\": " << num(o.sensitivity_mV_per_Nm)
+         << ", \"torsional_stiffness_Nm_per_rad\": " << num(o.stiffness_Nm_per_rad)
+         << ", \"efficiency_V_per_rad\": "
+         << num(structure_efficiency_V_per_rad(o.sensitivity_mV_per_Nm, o.stiffness_Nm_per_rad))
+         << "}";
+  json << "}";
+  std::cout << json.str() << std::endl;
   return 0;
 }
 

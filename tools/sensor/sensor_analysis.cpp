@@ -8,6 +8,7 @@
 #include "common/constants.hpp"
 #include "sim/plant_config.hpp"
 #include "sim/random.hpp"
+#include "sim/sensor_rigs.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
@@ -150,8 +151,9 @@ Calibration calibrate(const std::vector<double>& torque, const std::vector<doubl
 
 std::vector<Mode> modal_analysis(const std::vector<double>& output, double fs, double inertia,
                                  double window_s) {
-  if (!(std::isfinite(fs) && fs > 0.0)) throw InputError("--fs: must be > 0 Hz");
-  if (!(std::isfinite(inertia) && inertia > 0.0)) throw InputError("--inertia: must be > 0 kg·m²");
+  if (!(fs >= 1.0 && fs <= 1e6)) throw InputError("--fs: must be in [1, 1e6] Hz");
+  if (!(inertia >= sim::kMinDiskInertia_kgm2 && inertia <= sim::kMaxDiskInertia_kgm2))
+    throw InputError("--inertia: must be in [1e-6, 1000] kg·m²");
   const std::size_t n = static_cast<std::size_t>(std::lround(window_s * fs));
   if (n < 16 || output.size() < n)
     throw InputError("hammer test: " + std::to_string(output.size()) + " samples, the " +
