@@ -130,6 +130,11 @@ CommandResult servo_start_autozero(Servo& servo);
 // finite and stable (|a2| < 1, |a1| < 1 + a2), and the cascade's gain at most kMaxQPeakGain at
 // every frequency up to Nyquist (a log grid); otherwise nothing changes.
 inline constexpr double kMaxQPeakGain = 100.0;  // 40 dB: far above any useful JTF filter
+// The largest |Q(e^{jwT})| at DC and on a log grid from 1e-4 of Nyquist to Nyquist (96
+// points), Inf if any is NaN: what servo_set_q_biquads() bounds by kMaxQPeakGain and
+// `jtf design-q` checks its designs against.
+inline constexpr int kQGainGridPoints = 96;  // log-spaced: 24 per decade over the 4 decades
+double q_peak_gain(const BiquadCascade& q_filter, float rate_Hz);
 CommandResult servo_set_q_biquads(Servo& servo, const BiquadCascade& q_filter);
 
 }  // namespace jtf

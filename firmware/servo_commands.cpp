@@ -9,8 +9,6 @@
 namespace jtf {
 namespace {
 
-constexpr int kQGainGridPoints = 96;  // log-spaced: 24 per decade over the 4 decades
-
 bool finite(float x) { return std::isfinite(x); }
 
 bool same_tf(const ContinuousTf& a, const ContinuousTf& b) {
@@ -83,6 +81,20 @@ ConfigStatus servo_configure(Servo& s, const ServoConfig& config) {
   return status;
 }
 
+double q_peak_gain(const BiquadCascade& q, float rate_Hz) {
+  // |Q(e^{jwT})| at DC and on a log grid from 1e-4 of Nyquist to Nyquist; NaN counts as Inf.
+  const double rate = static_cast<double>(rate_Hz);
+  const double nyquist_rad_s = kPi * rate;
+  double peak = 0.0;
+  for (int k = -1; k < kQGainGridPoints; ++k) {
+    const double w =
+        k < 0 ? 0.0 : nyquist_rad_s * std::pow(1.0e-4, 1.0 - k / (kQGainGridPoints - 1.0));
+    const double gain = std::abs(biquad_cascade_response(q, w, rate));
+    if (!(gain <= peak)) peak = std::isnan(gain) ? static_cast<double>(INFINITY) : gain;
+  }
+  return peak;
+}
+
 CommandResult servo_set_q_biquads(Servo& s, const BiquadCascade& q) {
   if (q.count < 0 || q.count > kMaxBiquads) return CommandResult::kOutOfRange;
   if (!finite(q.gain)) return CommandResult::kNotFinite;
@@ -94,16 +106,8 @@ CommandResult servo_set_q_biquads(Servo& s, const BiquadCascade& q) {
     if (!biquad_is_stable(b)) return CommandResult::kOutOfRange;
   }
   // A bounded gain too: stable poles with huge coefficients drive the state to Inf within a few
-  // ticks. |Q(e^{jwT})| on a log grid from 1e-4 of Nyquist to Nyquist (and DC), at most
-  // kMaxQPeakGain (config time: not the tick's work).
-  const double rate = static_cast<double>(s.config.rate_Hz);
-  const double nyquist_rad_s = kPi * rate;
-  for (int k = -1; k < kQGainGridPoints; ++k) {
-    const double w =
-        k < 0 ? 0.0 : nyquist_rad_s * std::pow(1.0e-4, 1.0 - k / (kQGainGridPoints - 1.0));
-    if (!(std::abs(biquad_cascade_response(q, w, rate)) <= kMaxQPeakGain))
-      return CommandResult::kOutOfRange;
-  }
+  // ticks (config time: not the tick's work).
+  if (!(q_peak_gain(q, s.config.rate_Hz) <= kMaxQPeakGain)) return CommandResult::kOutOfRange;
   s.q_filter = q;
   s.q_state = BiquadState{};
   return CommandResult::kOk;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
@@ -204,6 +205,45 @@ TEST(DesignQ, CommandWritesQYamlOnlyForAGoodSpec) {
   EXPECT_THROW(run_design_q((dir / "missing.yaml").string(), bad_out.string()), InputError);
   EXPECT_FALSE(fs::exists(bad_out));
   fs::remove_all(dir);
+}
+
+// Issue 9: the realised Q (the float biquads at the servo rate, as the firmware runs them)
+// against the continuous one. The reference Q's poles (|p| <= 125 rad/s) are far below Nyquist
+// (31416 rad/s), so both peaks agree to the float coefficients' rounding (measured 1.5e-6
+// relative; tolerance 1e-4), and the peak is the node's own q_peak_gain of the cascade.
+TEST(DesignQ, ReportsTheRealisedQAgainstTheContinuousOne) {
+  const QDesign& d = reference_design();
+  EXPECT_NEAR(d.nyquist_rad_s, 3.14159265358979 * 1e4, 1e-9);
+  EXPECT_LT(d.fastest_pole_rad_s, 200.0);
+  EXPECT_EQ(d.peak_gain_realised, q_peak_gain(d.sos, 10000.0f));
+  EXPECT_NEAR(d.peak_gain_realised, d.peak_gain_continuous, 1e-4 * d.peak_gain_continuous);
+  EXPECT_LE(d.peak_gain_realised, kMaxQPeakGain);
+  EXPECT_GE(d.peak_gain_continuous, d.dc_gain);
+}
+
+// Refused (InputError naming the reason's key): a servo rate outside the servo's 100 .. 50000 Hz
+// (1 Hz and 1e9 Hz gave sections that break the node's stability rule), a Q whose pole lies
+// beyond Nyquist (W2 = 1e-5 at 100 Hz: a pole at 321 rad/s, Nyquist 314 rad/s), and a Q whose
+// realised gain exceeds kMaxQPeakGain (W2 = 1e-6: a peak of 124).
+TEST(DesignQ, RefusesAQTheServoRateCannotRealise) {
+  expect_rejected(std::string(kReferenceSpec) + "rate_Hz: 1\n", "rate_Hz");
+  expect_rejected(std::string(kReferenceSpec) + "rate_Hz: 1e9\n", "rate_Hz");
+  const auto expect_design_refused = [](const std::string& extra, const std::string& text) {
+    try {
+      design_q(parse_design_spec(std::string(kReferenceSpec) + extra));
+      FAIL() << "accepted: " << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expect_design_refused("W2: {num: [1e-5, 1e-9], den: [1e-4, 1]}\nrate_Hz: 100\n",
+                        "rate_Hz: Q has a pole at");
+  expect_design_refused("W2: {num: [1e-6, 1e-9], den: [1e-4, 1]}\n",
+                        "W2: the realised Q reaches a gain of");
+  // The same W2 = 1e-5 at the default 10 kHz is realisable (peak 39).
+  const QDesign d = design_q(
+      parse_design_spec(std::string(kReferenceSpec) + "W2: {num: [1e-5, 1e-9], den: [1e-4, 1]}\n"));
+  EXPECT_LT(d.peak_gain_realised, kMaxQPeakGain);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 #include "tools/design_q/design_q.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
 #include "common/constants.hpp"
+#include "firmware/servo.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
 
@@ -24,6 +26,42 @@ BiquadCascade tustin(const TransferFunction& q, double rate_Hz) {
   if (error != FilterDesignError::kOk)
     throw InputError(std::string("rate_Hz: Tustin design of Q failed: ") + to_string(error));
   return sos;
+}
+
+std::string text(double v) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.4g", v);
+  return out;
+}
+
+// The realised Q against the continuous one, and the refusals: a pole at or beyond Nyquist is
+// no pole the servo rate can realise (Tustin folds it towards z = -1), and a gain above
+// kMaxQPeakGain is one the node's q.commit refuses.
+void check_realisable(QDesign& d, double rate_Hz) {
+  d.nyquist_rad_s = jtf::kPi * rate_Hz;
+  for (const auto& p : d.poles) d.fastest_pole_rad_s = std::max(d.fastest_pole_rad_s, std::abs(p));
+  const Polynomial num = trim(d.q.num), den = trim(d.q.den);
+  d.hf_gain_continuous = num.size() == den.size() ? std::fabs(num[0] / den[0]) : 0.0;
+  d.peak_gain_realised = q_peak_gain(d.sos, static_cast<float>(rate_Hz));
+  for (int k = -1; k < kQGainGridPoints; ++k) {  // q_peak_gain's grid
+    const double w =
+        k < 0 ? 0.0 : d.nyquist_rad_s * std::pow(1.0e-4, 1.0 - k / (kQGainGridPoints - 1.0));
+    const std::complex<double> continuous = evaluate(d.q, {0.0, w});
+    d.peak_gain_continuous = std::max(d.peak_gain_continuous, std::abs(continuous));
+    if (w < 0.5 * d.nyquist_rad_s)
+      d.realised_max_error = std::max(
+          d.realised_max_error, std::abs(biquad_cascade_response(d.sos, w, rate_Hz) - continuous) /
+                                    std::max(std::abs(continuous), 1e-3));
+  }
+  if (!(d.fastest_pole_rad_s < d.nyquist_rad_s))
+    throw InputError("rate_Hz: Q has a pole at " + text(d.fastest_pole_rad_s) +
+                     " rad/s, beyond the Nyquist frequency of " + text(d.nyquist_rad_s) +
+                     " rad/s: the servo rate cannot realise it (raise rate_Hz or W2)");
+  if (!(d.peak_gain_realised <= kMaxQPeakGain))
+    throw InputError("W2: the realised Q reaches a gain of " + text(d.peak_gain_realised) +
+                     " (continuous Q: " + text(d.peak_gain_continuous) + ", at high frequency " +
+                     text(d.hf_gain_continuous) + "), above the bound of " + text(kMaxQPeakGain) +
+                     " (40 dB) the node's q.commit accepts (raise W2 at high frequency)");
 }
 
 }  // namespace
@@ -50,6 +88,7 @@ QDesign design_q(const DesignSpec& spec, const HinfOptions& options) {
     d.sos_max_error =
         std::max(d.sos_max_error, std::abs(discrete - continuous) / std::abs(continuous));
   }
+  check_realisable(d, spec.rate_Hz);
   return d;
 }
 

@@ -31,10 +31,20 @@ struct QDesign {
   std::vector<ChiRow> chi;
   BiquadCascade sos;           // Tustin at spec.rate_Hz, no pre-warp
   double sos_max_error = 0.0;  // max |Qd - Q| / |Q| over the table's w < Nyquist / 10
+  // The realised Q (the float biquads at the servo rate, as the firmware runs them) against the
+  // continuous one, on the q.commit grid (q_peak_gain: DC, 1e-4 of Nyquist .. Nyquist).
+  double nyquist_rad_s = 0.0;
+  double fastest_pole_rad_s = 0.0;    // the largest |pole| of Q(s)
+  double peak_gain_continuous = 0.0;  // max |Q(jw)| on the grid
+  double peak_gain_realised = 0.0;    // max |Qd(e^{jwT})| on the grid (q_peak_gain)
+  double hf_gain_continuous = 0.0;    // |Q(j inf)|
+  double realised_max_error = 0.0;    // max |Qd - Q| / max(|Q|, 1e-3) on the grid below Nyquist/2
 };
 
 // Throws InputError if Q's order exceeds the firmware's kMaxFilterOrder or the Tustin design
-// fails; std::runtime_error if SLICOT fails (hinf.hpp).
+// fails, or if the servo rate cannot realise Q: a pole of Q(s) at or beyond the Nyquist frequency
+// (pi rate_Hz), or a realised gain above kMaxQPeakGain (firmware/servo.hpp: the node refuses to
+// commit such a Q) anywhere up to Nyquist; std::runtime_error if SLICOT fails (hinf.hpp).
 QDesign design_q(const DesignSpec& spec, const HinfOptions& options = {});
 
 // stdout of `jtf design-q`: one JSON object.

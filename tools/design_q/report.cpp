@@ -1,9 +1,10 @@
 // The outputs of `jtf design-q`: the JSON on stdout and Q.yaml (design_q.hpp).
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
+#include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
+#include "tools/lib/atomic_file.hpp"
 #include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
@@ -62,7 +63,15 @@ std::string design_json(const DesignSpec& spec, const QDesign& d) {
     << ", \"weighted_norm_q0\": " << num(d.weighted_norm_q0)
     << ", \"weighted_norm_q1\": " << num(d.weighted_norm_q1)
     << ", \"sos\": " << sos_text(d.sos, spec.rate_Hz)
-    << ", \"sos_max_error\": " << num(d.sos_max_error) << ", \"chi_dB\": [";
+    << ", \"sos_max_error\": " << num(d.sos_max_error)
+    << ", \"realised\": {\"rate_Hz\": " << num(spec.rate_Hz)
+    << ", \"nyquist_rad_s\": " << num(d.nyquist_rad_s)
+    << ", \"fastest_pole_rad_s\": " << num(d.fastest_pole_rad_s)
+    << ", \"peak_gain_continuous\": " << num(d.peak_gain_continuous)
+    << ", \"peak_gain_realised\": " << num(d.peak_gain_realised)
+    << ", \"hf_gain_continuous\": " << num(d.hf_gain_continuous)
+    << ", \"max_gain\": " << num(kMaxQPeakGain)
+    << ", \"max_relative_error\": " << num(d.realised_max_error) << "}, \"chi_dB\": [";
   for (std::size_t i = 0; i < d.chi.size(); ++i)
     o << (i ? ", " : "") << "{\"freq_rad_s\": " << num(d.chi[i].freq_rad_s)
       << ", \"q_dB\": " << num(d.chi[i].q_dB, 6) << ", \"q0_dB\": " << num(d.chi[i].q0_dB, 6)
@@ -83,10 +92,9 @@ std::string q_yaml(const DesignSpec& spec, const QDesign& d) {
 }
 
 void write_q_file(const std::string& out_path, const std::string& yaml) {
-  std::ofstream out(out_path);
-  if (!out) throw InputError("--out: cannot write '" + out_path + "'");
-  out << yaml;
-  if (!out) throw InputError("--out: write failed for '" + out_path + "'");
+  OutputFile out("--out", out_path);
+  out.stream() << yaml;
+  out.commit();
 }
 
 std::string run_design_q(const std::string& spec_path, const std::string& out_path,

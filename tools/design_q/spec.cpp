@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/yaml_section.hpp"
+#include "firmware/config.hpp"
 #include "tools/design_q/weighted_norm.hpp"
 #include "tools/lib/input_error.hpp"
 
@@ -94,11 +95,16 @@ DesignSpec parse_design_spec(const std::string& yaml_text) {
   if (root["W2"]) spec.w2 = read_tf(root["W2"], "W2");
   require_biproper(spec.w2, "W2");
   if (root["rate_Hz"]) {
+    // The servo's own range (firmware/config.hpp): the biquads are for that servo.
     spec.rate_Hz = number(root["rate_Hz"], "rate_Hz");
-    if (!(spec.rate_Hz > 0.0)) throw InputError("rate_Hz: must be > 0");
+    if (!(spec.rate_Hz >= kMinRateHz && spec.rate_Hz <= kMaxRateHz))
+      throw InputError("rate_Hz: must be between 100 and 50000 Hz (the servo's rates)");
   }
   if (root["freqs_rad_s"]) {
     spec.freqs_rad_s = numbers(root["freqs_rad_s"], "freqs_rad_s");
+    if (spec.freqs_rad_s.size() > kMaxChiFrequencies)
+      throw InputError("freqs_rad_s: at most " + std::to_string(kMaxChiFrequencies) +
+                       " frequencies");
     for (double w : spec.freqs_rad_s)
       if (!(w > 0.0)) throw InputError("freqs_rad_s: every frequency must be > 0");
   }

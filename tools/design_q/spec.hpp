@@ -4,8 +4,8 @@
 //   H: {num, den}            required; stable, proper (the identified actuator, section 7.4)
 //   W1: {num, den}           or G: {num, den} (W1 = |G| / ||G||_inf made minimum phase)
 //   W2: {num, den}           default 0.01 (s/100 + 1)/(s/1e4 + 1); stable and bi-proper
-//   rate_Hz: 10000           the servo rate for the Tustin biquads
-//   freqs_rad_s: [...]       the frequencies of the chi table
+//   rate_Hz: 10000           the servo rate for the Tustin biquads (100 .. 50000, the servo's)
+//   freqs_rad_s: [...]       the frequencies of the chi table (at most kMaxChiFrequencies)
 #pragma once
 #include <string>
 #include <vector>
@@ -13,6 +13,8 @@
 #include "tools/lib/transfer_function.hpp"
 
 namespace jtf::tools {
+
+inline constexpr std::size_t kMaxChiFrequencies = 1000;
 
 struct DesignSpec {
   TransferFunction h;
