@@ -54,7 +54,8 @@ jtf_test(test_autotune LABEL simulation LINK jtf_autotune)
 
 # The command line: exit codes and the JSON keys.
 add_test(NAME cli_rejects_bad_input
-  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DSRC=${PROJECT_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DJOINTD=$<TARGET_FILE:jointd>
+          -DSRC=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS unit)
 
