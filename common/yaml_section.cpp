@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -130,7 +131,12 @@ void Section::read(const char* key, float& out) const {
   if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
 }
 void Section::read(const char* key, int& out) const {
-  if (has(key)) out = static_cast<int>(integer(node_[key], path(key)));
+  if (!has(key)) return;
+  // Within an int: 4294967312 was cast to 16 (adc_bits) and taken.
+  const std::int64_t v = integer(node_[key], path(key));
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    fail(path(key), "must be an integer within +/-2147483647");
+  out = static_cast<int>(v);
 }
 void Section::read(const char* key, std::int64_t& out) const {
   if (has(key)) out = integer(node_[key], path(key));

@@ -171,6 +171,9 @@ TEST(RigConfig, DuplicateKeysSecondDocumentsAndMapKeysAreRefused) {
   expect_error("servo: {pid: {kp: 1}}\n---\nload: {mass_kg: 2}\n", "yaml");
   expect_error("servo: {? {kp: 1} : 2}\n", "servo");  // was yaml-cpp's "bad conversion"
   expect_error("? [1, 2]\n: 3\n", "yaml");
+  expect_error("sensor: {adc_bits: 4294967312}\n", "sensor.adc_bits");  // was cast to 16
+  expect_error("servo: {calibration: {autozero_samples: -4294967296}}\n",
+               "servo.calibration.autozero_samples");
   EXPECT_EQ(parse("# only a comment\n").plant.load.mass_kg, 7.2);
 }
 
