@@ -1,5 +1,7 @@
 #include "common/yaml_section.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,19 +43,41 @@ void check_keys(const YAML::Node& node, const std::string& path) {
   }
 }
 
+// Parser events that only count documents.
+struct DocumentCounter final : YAML::EventHandler {
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 YAML::Node parse(const std::string& text, const std::string& where) {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
+  int documents = 0;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);  // the first document
+    // Are there more? Counted by the parser's events, at most two: yaml-cpp's LoadAll never
+    // returns for a stray ',' (an endless run of empty documents; the fuzzer found it).
+    std::stringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
   } catch (const YAML::Exception& e) {
     throw InputError((where.empty() ? "" : where + ": ") + "yaml: " + e.what());
   }
-  if (documents.size() > 1)
+  if (documents > 1)
     fail(where.empty() ? "yaml" : where,
-         "a second document (after ---): a configuration is one document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents[0];
+         "a second document (after --- or a stray ','): a configuration is one document");
   check_keys(root, "");
   return root;
 }

@@ -169,6 +169,7 @@ TEST(RigConfig, DuplicateKeysSecondDocumentsAndMapKeysAreRefused) {
   expect_error("servo: {pid: {kp: 1, kp: 2}}\n", "servo.pid.kp");  // yaml-cpp read kp = 1
   expect_error("load: {mass_kg: 3}\nload: {com_m: 0.1}\n", "load");
   expect_error("servo: {pid: {kp: 1}}\n---\nload: {mass_kg: 2}\n", "yaml");
+  expect_error(",", "yaml");  // yaml-cpp: endless empty documents (LoadAll hung; fuzz_rig_yaml)
   expect_error("servo: {? {kp: 1} : 2}\n", "servo");  // was yaml-cpp's "bad conversion"
   expect_error("? [1, 2]\n: 3\n", "yaml");
   expect_error("sensor: {adc_bits: 4294967312}\n", "sensor.adc_bits");  // was cast to 16
