@@ -40,7 +40,7 @@ include(JtfFlags)  # jtf_core_flags, jtf_host_flags
 #   closed_loop/ (core + backend + plant)  tools/
 
 option(JTF_HOST "Build the host side: simulator, tools, tests, benchmarks" ON)
-if(JTF_HOST)
+if(JTF_HOST OR JTF_FUZZ)  # the fuzz preset fuzzes the host's readers of input files too
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # the simulator's plant (the core uses no Eigen)
   find_package(yaml-cpp REQUIRED)
 endif()
@@ -55,6 +55,9 @@ add_subdirectory(hal/stm32f405)
 
 if(JTF_FUZZ)
   enable_testing()
+  if(NOT JTF_HOST)
+    add_subdirectory(sim)  # the rig reader's plant check (the host build adds it below)
+  endif()
   add_subdirectory(fuzz)
 endif()
 

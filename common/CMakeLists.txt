@@ -3,7 +3,7 @@
 add_library(jtf_common INTERFACE)
 target_include_directories(jtf_common INTERFACE ${PROJECT_SOURCE_DIR})
 
-if(JTF_HOST)
+if(JTF_HOST OR JTF_FUZZ)
   add_library(jtf_yaml STATIC yaml_section.cpp)
   target_link_libraries(jtf_yaml PUBLIC jtf_common yaml-cpp PRIVATE jtf_host_flags)
 endif()

@@ -1,4 +1,5 @@
-# libFuzzer targets for every decoder of received frames (clang only: preset "fuzz").
+# libFuzzer targets for every decoder of received frames and every reader of the host's input
+# files (clang only: preset "fuzz").
 # Each also runs briefly as a ctest (label fuzz); tools/run.sh fuzz runs them longer.
 function(jtf_fuzz name)
   add_executable(${name} ${name}.cpp)
@@ -11,3 +12,32 @@ endfunction()
 
 jtf_fuzz(fuzz_joint_node jtf_can jtf_hal_loopback)
 jtf_fuzz(fuzz_cia402_master jtf_cia402 jtf_hal_loopback)
+
+# The host's readers of input files throw InputError for bad input: exceptions on, RTTI on. The
+# readers' sources are compiled here (the fuzz preset builds no host tools).
+function(jtf_fuzz_reader name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} jtf_host_flags)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_test(NAME ${name} COMMAND ${name} -runs=100000 -max_len=4096 -seed=1 -timeout=10)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+endfunction()
+
+add_library(jtf_fuzz_rig_reader STATIC ${PROJECT_SOURCE_DIR}/closed_loop/rig_config.cpp)
+target_link_libraries(jtf_fuzz_rig_reader PUBLIC jtf_firmware jtf_cia402 jtf_sim jtf_yaml
+                      PRIVATE jtf_host_flags)
+add_library(jtf_fuzz_csv_reader STATIC
+  ${PROJECT_SOURCE_DIR}/tools/lib/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/tools/lib/csv.cpp
+  ${PROJECT_SOURCE_DIR}/tools/lib/transfer_function.cpp
+  ${PROJECT_SOURCE_DIR}/tools/sensor/sensor_analysis.cpp
+  ${PROJECT_SOURCE_DIR}/tools/ident/ident.cpp
+  ${PROJECT_SOURCE_DIR}/tools/ident/rational_fit.cpp
+  ${PROJECT_SOURCE_DIR}/tools/ident/welch.cpp)
+target_link_libraries(jtf_fuzz_csv_reader PUBLIC jtf_sim Eigen3::Eigen PRIVATE jtf_host_flags)
+
+jtf_fuzz_reader(fuzz_rig_yaml jtf_fuzz_rig_reader)
+jtf_fuzz_reader(fuzz_csv_static jtf_fuzz_csv_reader)
+jtf_fuzz_reader(fuzz_csv_hammer jtf_fuzz_csv_reader)
+jtf_fuzz_reader(fuzz_csv_trace jtf_fuzz_csv_reader)
