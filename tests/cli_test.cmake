@@ -118,6 +118,11 @@ expect_refusal("/dev/zero: not a regular file" ${JTF} sensor calibrate --csv /de
 foreach(count 0 100000000)
   expect_refusal("--trials" ${JTF} sensor decouple --trials ${count})
 endforeach()
+string(REPEAT "[0, 0, 0, 0, 0, 1], " 100 gauge_rows)
+string(REPEAT "1, " 100 gauge_signs)
+file(WRITE ${work}/many_gauges.yaml "sensitivity_matrix: [${gauge_rows}]\nsign_vector: [${gauge_signs}]\n")
+expect_refusal("sensitivity_matrix: at most 64 gauges" ${JTF} sensor decouple --config ${work}/many_gauges.yaml)
+expect_refusal("--svg: sim static writes no plot" ${JTF} sim static --svg ${work}/static.svg)
 
 # A model the sim cannot integrate is refused, not run: an actuator of order 12 (poles at -50;
 # the order limit), a rotor of 1e-20 kg·m² (a resting joint ran away to 1e13 rad, exit 0).

@@ -16,6 +16,8 @@
 namespace jtf::tools {
 namespace {
 
+constexpr std::size_t kMaxGauges = 64;  // sensor decouple --config
+
 struct SensorOptions {
   std::string geometry = "four", config_path, csv_path;
   double spread = 0.01, fs_Hz = 3200.0, inertia_kgm2 = 0.0;
@@ -49,6 +51,9 @@ GaugeLayout load_layout(const SensorOptions& o) {
   GaugeLayout layout{o.config_path, {}, {}};
   const YAML::Node rows = root["sensitivity_matrix"];
   if (!rows.IsSequence()) throw InputError("sensitivity_matrix: must be a list of rows");
+  // Bounded: the Monte Carlo's work is trials x gauges (a 1 MiB file holds 1e5 rows).
+  if (rows.size() > kMaxGauges)
+    throw InputError("sensitivity_matrix: at most " + std::to_string(kMaxGauges) + " gauges");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::vector<double> row =
         yaml::numbers(rows[i], "sensitivity_matrix[" + std::to_string(i) + "]", 6);
