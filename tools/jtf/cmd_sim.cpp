@@ -69,17 +69,17 @@ RigConfig rig_with_q(RigConfig rig, const std::string& q) {
 
 int run_demo(const RigConfig& rig, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
+  std::vector<std::unique_ptr<OutputFile>> files;  // put in place only when every run succeeded
   std::printf("%-12s %-5s %16s %19s %16s %14s\n", "experiment", "Q", "rms_error_rad",
               "rms_link_error_rad", "max_error_rad", "faults");
   for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
     for (const std::string& q : {std::string("off"), std::string("one")}) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
       const std::string stem = out_dir + "/" + name + "_q_" + q;
-      OutputFile csv("--out", stem + ".csv"), svg("--out", stem + ".svg");
+      OutputFile& csv = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".csv"));
+      OutputFile& svg = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".svg"));
       write_csv(r, csv.stream());
       write_plot(r, svg.stream(), name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
-      csv.commit();
-      svg.commit();
       std::printf("%-12s %-5s %16.6f %19.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
                   r.rms_error_rad, r.rms_link_error_rad, r.max_error_rad,
                   static_cast<unsigned>(r.faults));
@@ -93,6 +93,7 @@ int run_demo(const RigConfig& rig, const std::string& out_dir) {
     std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
                 s1.magnitude_rad_per_Nm[i],
                 20.0 * std::log10(s1.magnitude_rad_per_Nm[i] / s0.magnitude_rad_per_Nm[i]));
+  for (const auto& file : files) file->commit();  // all runs done: the files into place
   std::printf("\nCSV and SVG files in %s/\n", out_dir.c_str());
   return 0;
 }
