@@ -1,9 +1,14 @@
 #include "common/yaml_section.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace jtf::yaml {
 namespace {
@@ -16,12 +21,65 @@ std::string join(const std::string& path, const std::string& key) {
 
 void fail(const std::string& key, const std::string& why) { throw InputError(key + ": " + why); }
 
+namespace {
+
+// Every key of every map a plain scalar, and each once: yaml-cpp keeps a duplicate key
+// ({kp: 1, kp: 2}) and reads the first, and a map or a list as a key fails as "bad conversion".
+// Depth-first; yaml-cpp's parser bounds the nesting.
+void check_keys(const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_keys(node[i], path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar())
+      fail(path.empty() ? "yaml" : path, "a key must be a plain name, not a map or a list");
+    const std::string key = join(path, item.first.Scalar());
+    if (!seen.insert(item.first.Scalar()).second) fail(key, "duplicate key");
+    check_keys(item.second, key);
+  }
+}
+
+// Parser events that only count documents.
+struct DocumentCounter final : YAML::EventHandler {
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 YAML::Node parse(const std::string& text, const std::string& where) {
+  YAML::Node root;
+  int documents = 0;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);  // the first document
+    // Are there more? Counted by the parser's events, at most two: yaml-cpp's LoadAll never
+    // returns for a stray ',' (an endless run of empty documents; the fuzzer found it).
+    std::stringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
   } catch (const YAML::Exception& e) {
     throw InputError((where.empty() ? "" : where + ": ") + "yaml: " + e.what());
   }
+  if (documents > 1)
+    fail(where.empty() ? "yaml" : where,
+         "a second document (after --- or a stray ','): a configuration is one document");
+  check_keys(root, "");
+  return root;
 }
 
 std::string read_file(const std::string& path) {
@@ -97,7 +155,12 @@ void Section::read(const char* key, float& out) const {
   if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
 }
 void Section::read(const char* key, int& out) const {
-  if (has(key)) out = static_cast<int>(integer(node_[key], path(key)));
+  if (!has(key)) return;
+  // Within an int: 4294967312 was cast to 16 (adc_bits) and taken.
+  const std::int64_t v = integer(node_[key], path(key));
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    fail(path(key), "must be an integer within +/-2147483647");
+  out = static_cast<int>(v);
 }
 void Section::read(const char* key, std::int64_t& out) const {
   if (has(key)) out = integer(node_[key], path(key));
