@@ -114,6 +114,7 @@ jtf::cia402::Cia402Master drive(drive_bus, [] {
 hw::TickTimer tick_timer(at<reg::Tim>(reg::kTim2Base));
 hw::IndependentWatchdog watchdog(at<reg::Iwdg>(reg::kIwdgBase));
 jtf::Servo servo;
+jtf::cia402::DriveFollower drive_follower;  // the CLEAR_FAULTS the drive master has followed
 jtf::can::JointNode node;
 hw::FlashController flash(at<reg::Flash>(reg::kFlashBase),
                           reinterpret_cast<volatile std::uint32_t*>(reg::kMemoryBase));
@@ -164,6 +165,7 @@ extern "C" void tim2_handler() {
   // A save's flash erase stalls the CPU: its late ticks are expected, not an overrun.
   if ((started_late || finished_late_last_tick) && save == SaveState::kIdle)
     jtf::servo_report_faults(servo, jtf::bit(jtf::Fault::kOverrun));
+  jtf::cia402::drive_follow_clears(drive, servo, drive_follower);  // the last tick's CLEAR_FAULTS
   jtf::servo_tick(servo, adc, encoder, drive);   // the final device classes: direct calls
   jtf::cia402::drive_master_tick(drive, servo);  // the drive follows the servo's state
   if (save == SaveState::kIdle) {

@@ -79,6 +79,9 @@ struct Servo {
   std::uint32_t ticks_since_setpoint = 0;
   std::uint32_t following_error_ticks = 0;  // leaky count of ticks beyond the following error
   std::uint32_t saturated_ticks = 0;        // leaky count of ticks at the torque limit
+  // CLEAR_FAULTS so far (servo_clear_faults): what a device with faults of its own (the drive
+  // master, servo_drive.hpp) follows to clear them too.
+  std::uint16_t clear_requests = 0;
 };
 
 // First configuration: validates, resets all state and starts the auto-zero.

@@ -176,6 +176,7 @@ CommandResult servo_start_autozero(Servo& s) {
 }
 
 void servo_clear_faults(Servo& s) {
+  ++s.clear_requests;
   // A latched fault has already disabled the servo; a healthy one keeps running. A filter state
   // that went non-finite restarts from zero (it would never recover by itself).
   for (int i = 0; i < kMaxBiquads; ++i) {

@@ -145,8 +145,10 @@ struct FollowingDrive {
   }
   DriveJoint d;
   std::uint32_t cycle;
+  cia402::DriveFollower follower;
   // One tick; returns the RPDO1 the master sent in it, if any.
   bool tick(Rpdo1& rpdo) {
+    cia402::drive_follow_clears(d.b.master, d.servo, follower);
     servo_tick(d.servo, d.hal);
     cia402::drive_master_tick(d.b.master, d.servo);
     d.b.drive.tick(kDt);
@@ -251,6 +253,74 @@ TEST(ServoThroughCia402Drive, ADampedHoldKeepsTheDriveEnabled) {
   j.run(100);
   EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kOperationEnabled);
   EXPECT_TRUE(j.d.b.master.available());
+}
+
+// CLEAR_FAULTS brings the joint back from the drive's own faults once their cause is gone, with
+// no restart (issue 10): the servo latches drive_fault / drive_lost from the master's status each
+// tick, so the master's faults must clear with the servo's (drive_follow_clears, before the
+// servo's tick: the drive's fault reset for a drive fault, a new bring-up for a lost drive). Before
+// the cause is gone the clear does not hold: the fault is back within 2 ticks.
+void clear_faults_brings_the_drive_back(bool heartbeat_lost) {
+  closed_loop::RigConfig rig = closed_loop::default_rig_config();
+  FollowingDrive j(rig, 1);
+  for (int k = 0; k < 2000 && !torque_sensor_zeroed(j.d.servo.sensor); ++k) j.run(1);
+  ASSERT_EQ(servo_set_mode(j.d.servo, Mode::kPosition), CommandResult::kOk);
+  j.run(500);
+  ASSERT_TRUE(j.d.b.master.available());
+  const Fault expected = heartbeat_lost ? Fault::kDriveLost : Fault::kDriveFault;
+  if (heartbeat_lost) {
+    // The drive's heartbeat producer (0x1017, set by the master) goes silent.
+    j.d.b.drive.stop_heartbeat(true);
+  } else {
+    j.d.b.drive.set_fault();
+  }
+  int detected = -1;
+  for (int k = 0; k < 2000 && detected < 0; ++k) {
+    j.run(1);
+    if ((j.d.servo.faults & bit(expected)) != 0) detected = k;
+  }
+  ASSERT_GE(detected, 0) << to_string(expected);
+  EXPECT_EQ(j.d.servo.mode, Mode::kDisabled);
+  if (heartbeat_lost) {
+    // Cause still there: the clear does not hold. The master brings the drive up again and
+    // loses its heartbeat again (the consumer time, 250 ticks, after the bring-up).
+    servo_clear_faults(j.d.servo);
+    int again = -1;
+    for (int k = 0; k < 2000 && again < 0; ++k) {
+      j.run(1);
+      if ((j.d.servo.faults & bit(expected)) != 0) again = k;
+    }
+    EXPECT_GE(again, 0) << "cleared while the drive is still silent";
+    j.d.b.drive.stop_heartbeat(false);
+  }
+  // The cause is gone (a drive fault is gone once its reset is acted on): CLEAR_FAULTS, then the
+  // master recovers within its bring-up (a few hundred ticks at most: 12 at the servo rate plus
+  // the drive's answers) and the joint enables and holds again.
+  servo_clear_faults(j.d.servo);
+  int recovered = -1;
+  for (int k = 0; k < 2000 && recovered < 0; ++k) {
+    j.run(1);
+    if (j.d.servo.faults == 0 && j.d.b.master.faults() == 0 &&
+        j.d.b.master.phase() == MasterPhase::kRun)
+      recovered = k;
+  }
+  ASSERT_GE(recovered, 0) << "master faults " << j.d.b.master.faults() << " servo faults "
+                          << j.d.servo.faults << " phase " << to_string(j.d.b.master.phase());
+  j.run(10);
+  EXPECT_EQ(j.d.servo.faults, 0);
+  ASSERT_EQ(servo_set_mode(j.d.servo, Mode::kPosition), CommandResult::kOk);
+  j.run(500);
+  EXPECT_TRUE(j.d.b.master.available());
+  EXPECT_EQ(j.d.servo.faults, 0);
+  EXPECT_EQ(j.d.b.drive.power_state(), PowerState::kOperationEnabled);
+}
+
+TEST(ServoThroughCia402Drive, ClearFaultsBringsTheDriveBackFromADriveFault) {
+  clear_faults_brings_the_drive_back(false);
+}
+
+TEST(ServoThroughCia402Drive, ClearFaultsBringsTheDriveBackFromALostHeartbeat) {
+  clear_faults_brings_the_drive_back(true);
 }
 
 // The bus load of the drive cycle: SYNC 55, RPDO1 95, TPDO1 135, TPDO2 95 bits, worst-case

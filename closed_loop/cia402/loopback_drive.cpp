@@ -34,6 +34,7 @@ class LoopbackDrivePath final : public JointPath {
   }
 
   void tick() override {
+    jtf::cia402::drive_follow_clears(master_, joint_.servo, follower_);  // CLEAR_FAULTS
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
     jtf::cia402::drive_master_tick(master_, joint_.servo);  // the drive follows the servo
     drive_.tick(period_s_);
@@ -51,6 +52,7 @@ class LoopbackDrivePath final : public JointPath {
   hal::loopback::Endpoint* master_end_ = bus_.attach();
   hal::loopback::Endpoint* drive_end_ = bus_.attach();
   jtf::cia402::Cia402Master master_;
+  jtf::cia402::DriveFollower follower_;
   SimCia402Drive drive_;
   hal::ServoHal hal_;
   double period_s_;

@@ -44,6 +44,7 @@ class CanopenDrive final : public Drive {
   }
 
   void tick() override {
+    jtf::cia402::drive_follow_clears(master_, joint_.servo, follower_);  // CLEAR_FAULTS
     servo_tick(joint_.servo, hal_);  // servo, then the master, then the drive, then the plant
     jtf::cia402::drive_master_tick(master_, joint_.servo);  // the drive follows the servo
     drive_tick();
@@ -83,6 +84,7 @@ class CanopenDrive final : public Drive {
   SimJoint& joint_;
   hal::linux_can::SocketCan master_bus_, drive_bus_;
   jtf::cia402::Cia402Master master_;
+  jtf::cia402::DriveFollower follower_;
   cia402::SimCia402Drive drive_;
   hal::ServoHal hal_;
 };

@@ -149,7 +149,10 @@ hal::MotorStatus Cia402Master::status() const {
   s.ready = phase_ == MasterPhase::kRun;
   s.enabled = available();
   s.lost = (faults_ & lost_bits) != 0;
-  s.fault = (faults_ & ~lost_bits) != 0;
+  // A drive fault whose reset is pending (fault_reset()) is not reported: the reset was asked
+  // for, and a fault that outlives it is reported again when the reset gives up.
+  const std::uint16_t resetting = reset_pending_ ? bit(MasterFault::kDrive) : 0;
+  s.fault = (faults_ & ~lost_bits & ~resetting) != 0;
   s.fault_code = last_emcy_code_;
   s.has_torque = phase_ == MasterPhase::kRun;
   s.tau_measured_Nm = s.has_torque ? torque_actual_Nm() : 0.0f;

@@ -18,6 +18,22 @@ inline bool servo_commands_torque(const Servo& servo) {
   return servo.mode != Mode::kDisabled;
 }
 
+// What the master has followed of the servo: the CLEAR_FAULTS it has seen.
+struct DriveFollower {
+  std::uint16_t clear_requests_seen = 0;
+};
+
+// Before servo_tick(): a CLEAR_FAULTS since the last tick clears the master's faults too
+// (fault_reset(): the drive's fault reset for a drive fault, reported as no fault while it is
+// pending; a new bring-up for any other), so that the servo's tick that follows does not latch
+// the drive's old fault again, and a joint whose cause is gone comes back without a restart. A
+// drive fault whose reset does not take is reported again, and latched again.
+inline void drive_follow_clears(Cia402Master& master, const Servo& servo, DriveFollower& follower) {
+  if (servo.clear_requests == follower.clear_requests_seen) return;
+  follower.clear_requests_seen = servo.clear_requests;
+  if (master.faults() != 0 || master.phase() == MasterPhase::kFault) master.fault_reset();
+}
+
 // The master's tick in the servo tick, after servo_tick().
 inline void drive_master_tick(Cia402Master& master, const Servo& servo) {
   master.request(servo_commands_torque(servo) ? DriveRequest::kOperationEnabled
