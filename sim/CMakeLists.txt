@@ -13,3 +13,10 @@ target_link_libraries(jtf_sim PUBLIC Eigen3::Eigen PRIVATE jtf_host_flags)
 # vectorises the batch (element-wise, so the same bits), and -fno-math-errno lets sqrt be the
 # instruction (no errno to set; the same value).
 target_compile_options(jtf_sim PRIVATE -O3 -fno-math-errno)
+
+# The n-joint arm (sim/arm/): the rotors of eqs. 5-9 on the links of orocos-kdl (eq. 20).
+find_package(orocos_kdl REQUIRED)
+add_library(jtf_sim_arm STATIC arm/arm_config.cpp arm/arm.cpp)
+target_include_directories(jtf_sim_arm PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(jtf_sim_arm PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} PRIVATE jtf_host_flags)
+target_compile_options(jtf_sim_arm PRIVATE -O2)

@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
-          libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
+          libsocketcan-dev liborocos-kdl-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
           clang-tidy gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
           qemu-system-arm)
 flash_packages=(stlink-tools openocd dfu-util)
