@@ -23,3 +23,7 @@ endif()
 add_library(jtf_closed_loop_linux STATIC linux/drive.cpp)
 target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_hal_linux
                       PRIVATE jtf_host_flags)
+
+# The simulated arm closed around the arm controllers (issue 11): its YAML, the run.
+add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp)
+target_link_libraries(jtf_closed_loop_arm PUBLIC jtf_sim_arm jtf_yaml PRIVATE jtf_host_flags)
