@@ -16,10 +16,11 @@ rules=(
   "hal/|common/|${interfaces}"                              # the interfaces
   "firmware/|common/|${interfaces}|firmware/"               # the core
   "sim/|common/|sim/"                                       # physics only
+  "arm_control/|common/|arm_control/"                       # the arm controllers (host)
   "board/|common/|hal/|firmware/|board/"                    # core + the board backend: images
   "pil/|common/|hal/|firmware/|board/|pil/"                 # core + board + its own small plant
-  "closed_loop/|common/|hal/|firmware/|sim/|closed_loop/"   # core + backend + plant
-  "tools/|common/|hal/|firmware/|sim/|closed_loop/|tools/"  # host tools, above all
+  "closed_loop/|common/|hal/|firmware/|sim/|arm_control/|closed_loop/"   # core + backend + plant
+  "tools/|common/|hal/|firmware/|sim/|arm_control/|closed_loop/|tools/"  # host tools, above all
   "tests/|.*"
   "fuzz/|.*"
 )
