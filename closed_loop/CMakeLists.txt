@@ -25,5 +25,5 @@ target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_ha
                       PRIVATE jtf_host_flags)
 
 # The simulated arm closed around the arm controllers (issue 11): its YAML, the run.
-add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp)
-target_link_libraries(jtf_closed_loop_arm PUBLIC jtf_sim_arm jtf_yaml PRIVATE jtf_host_flags)
+add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp arm_run.cpp)
+target_link_libraries(jtf_closed_loop_arm PUBLIC jtf_sim_arm jtf_arm_control jtf_yaml PRIVATE jtf_host_flags)

@@ -5,9 +5,9 @@ target_include_directories(jtf_tools_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_tools_lib PUBLIC Eigen3::Eigen)
 target_link_libraries(jtf_tools_lib PRIVATE jtf_host_flags)
 
-add_executable(jtf jtf/main.cpp jtf/cmd_sim.cpp jtf/svg_plot.cpp)
+add_executable(jtf jtf/main.cpp jtf/cmd_sim.cpp jtf/cmd_sim_arm.cpp jtf/svg_plot.cpp)
 target_include_directories(jtf PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(jtf PRIVATE jtf_closed_loop jtf_tools_lib CLI11::CLI11)
+target_link_libraries(jtf PRIVATE jtf_closed_loop jtf_closed_loop_arm jtf_tools_lib CLI11::CLI11)
 target_link_libraries(jtf PRIVATE jtf_host_flags)
 
 add_subdirectory(can)

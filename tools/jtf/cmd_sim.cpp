@@ -10,6 +10,7 @@
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
 #include "sim/sensor_rigs.hpp"
+#include "tools/jtf/cmd_sim_arm.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/csv.hpp"
@@ -97,6 +98,7 @@ struct SimOptions {
   double seconds = 0.0;
   double inertia_kgm2 = 0.24;
   std::int64_t seed = -1;
+  SimArmOptions arm;
 };
 
 // The sensor rigs of section 4.2: their CSVs are what `jtf sensor calibrate / modal` read.
@@ -138,6 +140,8 @@ RigConfig load_rig(const std::string& config_path) {
 }
 
 int run_sim(const SimOptions& o) {
+  if (o.experiment == "arm")
+    return run_sim_arm(o.arm, o.config_path, o.seconds, o.seed, o.csv_path, o.svg_path);
   RigConfig rig = load_rig(o.config_path);
   if (o.experiment == "static" || o.experiment == "hammer") return run_sensor_rig(o, rig);
   if (!o.q_choice.empty()) rig = rig_with_q(rig, o.q_choice);
@@ -158,7 +162,7 @@ void add_sim_commands(CLI::App& app, Action& action) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sim = app.add_subcommand("sim", "run one experiment of the chapter's section 7");
   sim->add_option("experiment", o->experiment,
-                  "disturbance | payload | sensitivity | static | hammer")
+                  "disturbance | payload | sensitivity | static | hammer | arm")
       ->required();
   sim->add_option("--inertia", o->inertia_kgm2, "hammer: I_zz of the disk on the sensor, kg·m²");
   sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
@@ -168,6 +172,7 @@ void add_sim_commands(CLI::App& app, Action& action) {
   sim->add_option("--csv", o->csv_path, "write the trace as CSV");
   sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG");
   sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");
+  add_sim_arm_options(*sim, o->arm);
   sim->callback([o, &action] { action = [o] { return run_sim(*o); }; });
 
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");

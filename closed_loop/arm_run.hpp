@@ -1,0 +1,64 @@
+// The simulated arm (sim/arm) closed around an arm controller (arm_control/) at the control
+// rate: each period the controller reads theta, theta' and tau_S (each sensor's output converted
+// with the nominal 0.030 V/(N·m)), its torques are held for the period, and the arm is
+// integrated over it. The arm tracks a smooth trajectory in every joint from rest:
+//   theta_d,i(t) = theta_0,i + A (1 - cos w_i t) + A/3 (1 - cos 2.7 w_i t),  w_i = 1 + 0.37 i
+//   rad/s.
+// What jtf sim arm prints (tools/jtf/cmd_sim_arm.cpp).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "arm_control/adaptive_jtf.hpp"
+#include "arm_control/jtf_inverse_dynamics.hpp"
+#include "arm_control/pd_control.hpp"
+#include "sim/arm/arm_config.hpp"
+
+namespace jtf::closed_loop {
+
+enum class ArmControllerKind : std::uint8_t { kPd, kJtf, kAdaptive };
+
+struct ArmRunOptions {
+  ArmControllerKind controller = ArmControllerKind::kJtf;
+  double seconds = 10.0;
+  double control_rate_Hz = 1000.0;
+  double gain_error = 0.0;          // each sensor's true gain: nominal (1 + gain_error u), |u| <= 1
+  double offset_error_Nm = 0.0;     // each offset: offset_error_Nm u N·m equivalent, |u| <= 1
+  std::uint64_t seed = 1;           // draws u
+  double amplitude_rad = 0.5;       // A of the trajectory
+  double torque_limit_Nm = 2000.0;  // |tau_M| clipped here (a fault "torque_limit" if reached)
+  arm_control::PdGains pd;
+  arm_control::JtfGains jtf;
+  arm_control::AdaptiveGains adaptive;
+  double alpha_hat0_scale = 1.0;  // adaptive: alpha_hat starts at this times the nominal 1
+  bool record_storage = false;    // keep V (eq. 19) at every period
+  int trace_every = 10;           // keep one trace row per this many periods
+};
+
+struct ArmParamEstimate {
+  int joint = 0;
+  std::string name;
+  double estimate = 0.0, truth = 0.0;
+};
+
+struct ArmTraceRow {
+  double t_s = 0.0;
+  std::vector<double> theta_d_rad, theta_rad, tau_M_Nm, alpha_hat;
+};
+
+struct ArmRunResult {
+  std::vector<double> rms_error_rad, final_error_rad;  // per joint; final: the last 10 %
+  std::vector<ArmParamEstimate> params;
+  double max_alpha_hat_ratio = 0.0;  // max |alpha_hat_i| / alpha_bar over the run (adaptive)
+  double max_tau_M_Nm = 0.0;
+  std::int64_t ticks = 0;
+  std::vector<std::string> faults;  // "not_finite" (the run stopped), "torque_limit"
+  std::vector<double> storage_J;    // V at each period (record_storage, adaptive)
+  std::vector<ArmTraceRow> trace;
+};
+
+// Throws jtf::InputError for a bad arm or bad options (naming the option).
+ArmRunResult run_arm(const sim::ArmConfig& arm, const ArmRunOptions& options);
+
+}  // namespace jtf::closed_loop

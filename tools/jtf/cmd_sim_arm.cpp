@@ -1,0 +1,126 @@
+#include "tools/jtf/cmd_sim_arm.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "closed_loop/arm_run.hpp"
+#include "closed_loop/arm_yaml.hpp"
+#include "common/input_error.hpp"
+#include "tools/jtf/svg_plot.hpp"
+#include "tools/lib/csv.hpp"
+
+namespace jtf::tools {
+namespace {
+
+using closed_loop::ArmControllerKind;
+using closed_loop::ArmRunResult;
+
+std::string json_list(const std::vector<double>& v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
+  out << "]";
+  return out.str();
+}
+
+std::string to_json(const std::string& controller, double seconds, const ArmRunResult& r) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "{\"experiment\": \"arm\", \"controller\": \"" << controller
+      << "\", \"seconds\": " << seconds << ", \"rms_error_rad\": " << json_list(r.rms_error_rad)
+      << ", \"final_error_rad\": " << json_list(r.final_error_rad) << ", \"params\": [";
+  for (std::size_t i = 0; i < r.params.size(); ++i)
+    out << (i ? ", " : "") << "{\"joint\": " << r.params[i].joint << ", \"name\": \""
+        << r.params[i].name << "\", \"estimate\": " << r.params[i].estimate
+        << ", \"true\": " << r.params[i].truth << "}";
+  out << "], \"max_alpha_hat_ratio\": " << r.max_alpha_hat_ratio
+      << ", \"max_tau_M_Nm\": " << r.max_tau_M_Nm << ", \"ticks\": " << r.ticks
+      << ", \"faults\": [";
+  for (std::size_t i = 0; i < r.faults.size(); ++i)
+    out << (i ? ", " : "") << "\"" << r.faults[i] << "\"";
+  out << "]}";
+  return out.str();
+}
+
+// One column per joint and quantity: t, theta_d_i, theta_i, tau_M_i, alpha_hat_i.
+void write_arm_csv(const ArmRunResult& r, const std::string& path) {
+  const std::size_t n = r.rms_error_rad.size();
+  std::vector<std::string> names{"t"};
+  std::vector<std::vector<double>> columns(1 + 4 * n);
+  for (const char* q : {"theta_d", "theta", "tau_M", "alpha_hat"})
+    for (std::size_t i = 0; i < n; ++i)
+      names.push_back(std::string(q) + "_" + std::to_string(i + 1));
+  for (const auto& row : r.trace) {
+    columns[0].push_back(row.t_s);
+    for (std::size_t i = 0; i < n; ++i) {
+      columns[1 + i].push_back(row.theta_d_rad[i]);
+      columns[1 + n + i].push_back(row.theta_rad[i]);
+      columns[1 + 2 * n + i].push_back(row.tau_M_Nm[i]);
+      columns[1 + 3 * n + i].push_back(row.alpha_hat[i]);
+    }
+  }
+  write_csv(path, names, columns);
+}
+
+void write_arm_svg(const ArmRunResult& r, const std::string& path, const std::string& title) {
+  const std::size_t n = r.rms_error_rad.size();
+  std::vector<double> t;
+  Panel err{"error [rad]", {}}, tau{"tau_M [N·m]", {}}, alpha{"alpha_hat", {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string j = std::to_string(i + 1);
+    err.series.push_back({"theta_d - theta, joint " + j, {}});
+    tau.series.push_back({"joint " + j, {}});
+    alpha.series.push_back({"joint " + j, {}});
+  }
+  for (const auto& row : r.trace) {
+    t.push_back(row.t_s);
+    for (std::size_t i = 0; i < n; ++i) {
+      err.series[i].y.push_back(row.theta_d_rad[i] - row.theta_rad[i]);
+      tau.series[i].y.push_back(row.tau_M_Nm[i]);
+      alpha.series[i].y.push_back(row.alpha_hat[i]);
+    }
+  }
+  write_svg_plot(path, title, t, {err, tau, alpha});
+}
+
+}  // namespace
+
+void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
+  sim.add_option("--controller", o.controller, "arm: pd | jtf | adaptive");
+  sim.add_option("--gain-error", o.gain_error,
+                 "arm: each sensor's true gain off by up to this fraction (0.3: 30 %)");
+  sim.add_option("--offset-error", o.offset_error_Nm,
+                 "arm: each sensor's offset up to this many N·m equivalent");
+  sim.add_flag("--no-projection", o.no_projection, "arm, adaptive: without eq. 25's projection");
+}
+
+int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
+                std::int64_t seed, const std::string& csv_path, const std::string& svg_path) {
+  closed_loop::ArmRunOptions run;
+  if (o.controller == "pd")
+    run.controller = ArmControllerKind::kPd;
+  else if (o.controller == "jtf")
+    run.controller = ArmControllerKind::kJtf;
+  else if (o.controller == "adaptive")
+    run.controller = ArmControllerKind::kAdaptive;
+  else
+    throw InputError("--controller: must be pd, jtf or adaptive, got '" + o.controller + "'");
+  if (!std::isfinite(seconds) || seconds < 0.0)
+    throw InputError("--seconds: must be in (0, 3600] s");
+  run.seconds = seconds == 0.0 ? 10.0 : seconds;
+  if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
+  run.gain_error = o.gain_error;
+  run.offset_error_Nm = o.offset_error_Nm;
+  run.adaptive.projection = !o.no_projection;
+  sim::ArmConfig arm;
+  if (!config_path.empty()) arm = closed_loop::load_arm_config(config_path, arm);
+  const ArmRunResult r = closed_loop::run_arm(arm, run);  // validates before anything is written
+  if (!csv_path.empty()) write_arm_csv(r, csv_path);
+  if (!svg_path.empty()) write_arm_svg(r, svg_path, "arm, " + o.controller);
+  std::cout << to_json(o.controller, run.seconds, r) << std::endl;
+  return 0;
+}
+
+}  // namespace jtf::tools

@@ -1,0 +1,25 @@
+// `jtf sim arm`: the simulated n-joint arm under pd, jtf (eq. 10) or adaptive (eqs. 15-17, 25)
+// control tracking a smooth trajectory in every joint; one JSON line on stdout.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace jtf::tools {
+
+struct SimArmOptions {
+  std::string controller = "jtf";
+  double gain_error = 0.0;
+  double offset_error_Nm = 0.0;
+  bool no_projection = false;
+};
+
+// Registers --controller, --gain-error, --offset-error, --no-projection on `sim`.
+void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
+
+// config_path "" (the default arm), seconds 0 (10 s), seed < 0 (1); csv/svg "" for none.
+int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
+                std::int64_t seed, const std::string& csv_path, const std::string& svg_path);
+
+}  // namespace jtf::tools
