@@ -1,0 +1,145 @@
+// closed_loop/arm_run: the arm controllers on the simulated 3-DOF arm (chapter sections 5, 6).
+// Every run starts at rest on the trajectory and tracks it in every joint (A = 0.5 rad).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cstdio>
+
+#include "closed_loop/arm_run.hpp"
+#include "sim/arm/arm.hpp"
+
+namespace {
+
+using jtf::closed_loop::ArmControllerKind;
+using jtf::closed_loop::ArmRunOptions;
+using jtf::closed_loop::ArmRunResult;
+using jtf::closed_loop::run_arm;
+
+ArmRunOptions options(ArmControllerKind kind, double seconds, double gain_error = 0.0,
+                      double offset_error_Nm = 0.0) {
+  ArmRunOptions o;
+  o.controller = kind;
+  o.seconds = seconds;
+  o.gain_error = gain_error;
+  o.offset_error_Nm = offset_error_Nm;
+  o.trace_every = 0;
+  return o;
+}
+
+void print(const char* what, const ArmRunResult& r) {
+  std::printf("%-34s rms", what);
+  for (double e : r.rms_error_rad) std::printf(" %.3e", e);
+  std::printf("  final");
+  for (double e : r.final_error_rad) std::printf(" %.3e", e);
+  std::printf("  max |tau_M| %.1f N·m\n", r.max_tau_M_Nm);
+}
+
+// With exact parameters eq. 10 makes e'' + G_D e' + G_P e = 0 from e(0) = 0: the only error left
+// is the control period's (the torques are held for dt: the measured tau_J lags by dt / 2, an
+// error torque of |tau_J'| dt / 2 <= 420 N·m/s * 0.5 ms for this trajectory, so e <= 0.21 / (J G_P)
+// = 5e-4 rad at 1 kHz) and it is first order in dt: four times the rate, a quarter of the error
+// (asserted below 0.35 of it). The error converges to zero as dt does.
+TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
+  ArmRunOptions o = options(ArmControllerKind::kJtf, 10.0);
+  const ArmRunResult r1 = run_arm(jtf::sim::ArmConfig{}, o);
+  o.control_rate_Hz = 4000.0;
+  const ArmRunResult r4 = run_arm(jtf::sim::ArmConfig{}, o);
+  print("jtf, exact, 1 kHz", r1);
+  print("jtf, exact, 4 kHz", r4);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT(r1.final_error_rad[i], 5e-4);
+    EXPECT_LT(r4.final_error_rad[i], 0.35 * r1.final_error_rad[i]);
+  }
+  EXPECT_TRUE(r1.faults.empty() && r4.faults.empty());
+}
+
+// 30 % sensor gain errors and 5 N·m offsets: plain JTF feeds back the wrong joint torque, an
+// error torque (alpha - 1) tau_S + beta of several N·m that the rotor loop turns into a steady
+// error of about that / (J G_P) (5 N·m / 400 N·m/rad = 0.0125 rad), far above the 5e-4 rad the
+// control period leaves (test above, asserted 10x). The adaptive JTF learns alpha and beta: at the
+// end of the 30 s run its final error (RMS over the last 3 s) is under a third of plain JTF's in
+// every joint (the criterion).
+TEST(ArmRun, AdaptiveJtfLearnsUncalibratedSensors) {
+  const ArmRunResult jtf = run_arm({}, options(ArmControllerKind::kJtf, 30.0, 0.3, 5.0));
+  const ArmRunResult adaptive = run_arm({}, options(ArmControllerKind::kAdaptive, 30.0, 0.3, 5.0));
+  print("jtf, 30 % gains, 5 N·m offsets", jtf);
+  print("adaptive, 30 % gains, 5 N·m offsets", adaptive);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(jtf.final_error_rad[i], 10.0 * 5e-4);
+    EXPECT_LT(adaptive.final_error_rad[i], jtf.final_error_rad[i] / 3.0);
+  }
+  EXPECT_TRUE(adaptive.faults.empty());
+}
+
+// Eq. 19: V = 1/2 s^T M_R s + 1/2 rho~^T Gamma^-1 rho~ has V' = -s^T L s <= 0. Sampled once per
+// control period with the true M_R and rho, it may rise only by what the discrete controller
+// (torques held, eq. 17 integrated by Euler) and the sensors' compliance add: an integration
+// error, which shrinks with the period. Asserted: no rise of V (from its lowest value so far)
+// above 1e-3 of its decrease over the run, and the rise at 4 kHz under half of that at 1 kHz.
+TEST(ArmRun, StorageFunctionNeverIncreasesBeyondTheIntegrationError) {
+  double rise_at[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    ArmRunOptions o = options(ArmControllerKind::kAdaptive, 10.0, 0.3, 5.0);
+    o.control_rate_Hz = k == 0 ? 1000.0 : 4000.0;
+    o.record_storage = true;
+    const ArmRunResult r = run_arm({}, o);
+    const std::vector<double>& V = r.storage_J;
+    double lowest = V.front(), rise = 0.0;
+    for (double v : V) {
+      lowest = std::min(lowest, v);
+      rise = std::max(rise, v - lowest);
+    }
+    std::printf("%.0f Hz: V %.4f -> %.4f J, largest rise %.3e J\n", o.control_rate_Hz, V.front(),
+                V.back(), rise);
+    EXPECT_LT(V.back(), 0.6 * V.front());
+    EXPECT_LT(rise, 1e-3 * (V.front() - V.back()));
+    rise_at[k] = rise;
+  }
+  EXPECT_LT(rise_at[1], 0.5 * rise_at[0]);
+}
+
+// Remark 2: the torques stay bounded while |alpha_hat_i / alpha_i| < 1 / sigma(R),
+// R = M_L' (M_L' + J T)^-1, M_L' = M_L + D^T N^-1 J (eq. 20). For the default arm sigma(R) is
+// about 0.945 (the base joint carries 14 kg m^2 of links on 1 kg m^2 of rotor), so with exact
+// gains (alpha = 1) alpha_bar = 1.03 satisfies eq. 25's condition; the test checks it along the
+// run. alpha_hat starts at the bound and the sensor offsets push it outwards: with the projection
+// it stays there and the torques stay those of the trajectory; without it alpha_hat passes the
+// bound, the rotor-link spring mode turns unstable and the torques run away (the torque_limit).
+TEST(ArmRun, ProjectionKeepsAlphaHatWithinItsBound) {
+  ArmRunOptions o = options(ArmControllerKind::kAdaptive, 20.0, 0.0, 5.0);
+  o.adaptive.alpha_bar = 1.03;
+  o.alpha_hat0_scale = 1.03;
+  o.trace_every = 100;
+  const ArmRunResult with = run_arm({}, o);
+  o.adaptive.projection = false;
+  const ArmRunResult without = run_arm({}, o);
+  print("adaptive, projection", with);
+  print("adaptive, no projection", without);
+  std::printf("max |alpha_hat| / alpha_bar: %.3f with, %.3g without\n", with.max_alpha_hat_ratio,
+              without.max_alpha_hat_ratio);
+  EXPECT_LE(with.max_alpha_hat_ratio, 1.0);
+  EXPECT_TRUE(with.faults.empty());
+  EXPECT_LT(with.max_tau_M_Nm, 200.0);  // the trajectory's own torques are below 100 N·m
+  EXPECT_GT(without.max_alpha_hat_ratio, 1.0);
+  EXPECT_GT(without.max_tau_M_Nm, 10.0 * with.max_tau_M_Nm);
+
+  // Eq. 25's condition along the run with projection: alpha_bar sigma(R(theta)) < 1.
+  const jtf::sim::ArmConfig c;
+  const jtf::sim::Arm arm(c);
+  double sigma_max = 0.0;
+  for (const auto& row : with.trace) {
+    const Eigen::Vector3d theta(row.theta_rad[0], row.theta_rad[1], row.theta_rad[2]);
+    const Eigen::Matrix3d D = arm.coupling_matrix(theta);
+    const Eigen::Matrix3d J = Eigen::Matrix3d::Identity();  // n^2 J_rotor = 1 kg m^2 each
+    const Eigen::Matrix3d N_inv = Eigen::Matrix3d::Identity() / c.joints[0].gear_ratio;
+    const Eigen::Matrix3d M_L1 = arm.link_mass_matrix(theta) + D.transpose() * N_inv * J;
+    const Eigen::Matrix3d T = Eigen::Matrix3d::Identity() + N_inv * D;
+    const Eigen::Matrix3d R = M_L1 * (M_L1 + J * T).inverse();
+    sigma_max = std::max(sigma_max, Eigen::JacobiSVD<Eigen::Matrix3d>(R).singularValues()(0));
+  }
+  std::printf("sigma(R) <= %.4f along the run: 1 / sigma = %.4f\n", sigma_max, 1.0 / sigma_max);
+  EXPECT_LT(o.adaptive.alpha_bar * sigma_max, 1.0);
+}
+
+}  // namespace
