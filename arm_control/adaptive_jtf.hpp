@@ -26,14 +26,19 @@ const char* param_name(Param p);  // "inertia_kgm2", "viscous_Nms_per_rad", ...
 struct AdaptiveGains {
   double Lambda_per_s = 20.0;   // eq. 16
   double L_Nms_per_rad = 40.0;  // eq. 15
-  // Gamma (eq. 17), one gain per kind of parameter: each is (unit of the parameter)^2 per
-  // (unit of Phi's entry times N·m·s) ...
+  // Gamma (eq. 17), diagonal, one gain per kind of parameter (units: the parameter's squared
+  // per N·m·s), chosen by hand on the default arm: the adaptive error falls to a tenth of
+  // plain JTF's within a 30 s run with 30 % gain errors (test_arm_run) without exciting the
+  // sensor modes.
   double gamma_inertia = 0.05;
   double gamma_viscous = 5.0;
   double gamma_coulomb = 0.2;
   double gamma_alpha = 1.0e-2;
   double gamma_beta = 10.0;
-  double alpha_bar = 2.0;  // eq. 25's bound on |alpha_hat_i|
+  // Eq. 25's bound on |alpha_hat_i|. Remark 2 asks alpha_bar <= alpha_i / sigma(R); on the
+  // default arm sigma(R) reaches 0.945 (the base joint's 14 kg m^2 of links on 1 kg m^2 of
+  // rotor), so 2 holds only alpha_hat away from gross errors: test_arm_run uses 1.03.
+  double alpha_bar = 2.0;
   bool projection = true;
 };
 

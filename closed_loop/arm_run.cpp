@@ -61,6 +61,7 @@ void check_options(const ArmRunOptions& o) {
     bad("--offset-error", "must be in [0, 100] N·m");
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
+  if (!(std::abs(o.alpha_hat0_scale) <= 10.0)) bad("--alpha-hat0", "must be within [-10, 10]");
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ struct ArmRunOptions {
   arm_control::PdGains pd;
   arm_control::JtfGains jtf;
   arm_control::AdaptiveGains adaptive;
-  double alpha_hat0_scale = 1.0;  // adaptive: alpha_hat starts at this times the nominal 1
+  double alpha_hat0_scale = 1.0;  // adaptive: alpha_hat_i starts here (the nominal: 1)
   bool record_storage = false;    // keep V (eq. 19) at every period
   int trace_every = 10;           // keep one trace row per this many periods
 };

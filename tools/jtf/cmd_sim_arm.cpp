@@ -94,6 +94,8 @@ void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
   sim.add_option("--offset-error", o.offset_error_Nm,
                  "arm: each sensor's offset up to this many N·m equivalent");
   sim.add_flag("--no-projection", o.no_projection, "arm, adaptive: without eq. 25's projection");
+  sim.add_option("--alpha-bar", o.alpha_bar, "arm, adaptive: eq. 25's bound on |alpha_hat| (2)");
+  sim.add_option("--alpha-hat0", o.alpha_hat0, "arm, adaptive: alpha_hat at the start (1)");
 }
 
 int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
@@ -114,6 +116,8 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   run.gain_error = o.gain_error;
   run.offset_error_Nm = o.offset_error_Nm;
   run.adaptive.projection = !o.no_projection;
+  run.adaptive.alpha_bar = o.alpha_bar;
+  run.alpha_hat0_scale = o.alpha_hat0;
   sim::ArmConfig arm;
   if (!config_path.empty()) arm = closed_loop::load_arm_config(config_path, arm);
   const ArmRunResult r = closed_loop::run_arm(arm, run);  // validates before anything is written

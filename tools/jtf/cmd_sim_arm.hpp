@@ -13,9 +13,12 @@ struct SimArmOptions {
   double gain_error = 0.0;
   double offset_error_Nm = 0.0;
   bool no_projection = false;
+  double alpha_bar = 2.0;   // eq. 25's bound on |alpha_hat_i|
+  double alpha_hat0 = 1.0;  // alpha_hat_i at the start (1: the nominal calibration)
 };
 
-// Registers --controller, --gain-error, --offset-error, --no-projection on `sim`.
+// Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
+// --alpha-hat0 on `sim`.
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
 
 // config_path "" (the default arm), seconds 0 (10 s), seed < 0 (1); csv/svg "" for none.
