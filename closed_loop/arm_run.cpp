@@ -62,6 +62,10 @@ void check_options(const ArmRunOptions& o) {
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
   if (!(std::abs(o.alpha_hat0_scale) <= 10.0)) bad("--alpha-hat0", "must be within [-10, 10]");
+  if (!(o.payload_step_kg >= 0.0 && o.payload_step_kg <= 1000.0))
+    bad("--payload-step", "must be in [0, 1000] kg");
+  for (double f : o.tip_force_N)
+    if (!(std::abs(f) <= 1.0e4)) bad("--tip-force", "each component within 1e4 N");
 }
 
 }  // namespace
@@ -93,16 +97,28 @@ ArmRunResult run_arm(const sim::ArmConfig& arm_config, const ArmRunOptions& o) {
   const Params gamma = adaptive.gamma();
 
   sim::Arm arm(c);
-  arm.set_rest(reference_at(0.0, n, o.amplitude_rad).theta_rad);
+  // At rest with the rotors (what the encoders read) on theta_d(0): the links hang g(q) / k_z
+  // below them (a contraction by |dg/dq| / k_z ~ 1e-3: five iterations reach rounding).
+  const Eigen::VectorXd theta0 = reference_at(0.0, n, o.amplitude_rad).theta_rad;
+  Eigen::VectorXd q0 = theta0;
+  for (int it = 0; it < 5; ++it) q0 = theta0 - arm.link_gravity(q0) / c.sensor_stiffness_Nm_per_rad;
+  arm.set_rest(q0);
   const double dt = 1.0 / o.control_rate_Hz;
   const auto ticks = static_cast<std::int64_t>(std::llround(o.seconds * o.control_rate_Hz));
   const std::int64_t final_from = ticks - ticks / 10;
 
   ArmRunResult res;
   std::vector<double> sum_sq(static_cast<std::size_t>(n), 0.0), final_sq = sum_sq;
-  bool saturated = false;
+  bool saturated = false, disturbed = false;
+  const bool has_disturbance = o.payload_step_kg != 0.0 || o.tip_force_N[0] != 0.0 ||
+                               o.tip_force_N[1] != 0.0 || o.tip_force_N[2] != 0.0;
   for (std::int64_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * dt;
+    if (has_disturbance && !disturbed && t >= o.disturbance_start_s) {
+      arm.set_payload_kg(c.payload_kg + o.payload_step_kg);
+      arm.set_tip_force(Eigen::Vector3d(o.tip_force_N[0], o.tip_force_N[1], o.tip_force_N[2]));
+      disturbed = true;
+    }
     const ArmReference r = reference_at(t, n, o.amplitude_rad);
     const ArmMeasurement y{arm.theta_rad(), arm.theta_dot_rad_s(),
                            arm.sensor_output_V() / sim::kNominalSensorGain_V_per_Nm};

@@ -6,6 +6,7 @@
 //   rad/s.
 // What jtf sim arm prints (tools/jtf/cmd_sim_arm.cpp).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -32,8 +33,13 @@ struct ArmRunOptions {
   arm_control::JtfGains jtf;
   arm_control::AdaptiveGains adaptive;
   double alpha_hat0_scale = 1.0;  // adaptive: alpha_hat_i starts here (the nominal: 1)
-  bool record_storage = false;    // keep V (eq. 19) at every period
-  int trace_every = 10;           // keep one trace row per this many periods
+  // Disturbances d(t) from disturbance_start_s on: a payload added at the tip, a force on it
+  // (base coordinates).
+  double payload_step_kg = 0.0;
+  std::array<double, 3> tip_force_N{0.0, 0.0, 0.0};
+  double disturbance_start_s = 0.0;
+  bool record_storage = false;  // keep V (eq. 19) at every period
+  int trace_every = 10;         // keep one trace row per this many periods
 };
 
 struct ArmParamEstimate {

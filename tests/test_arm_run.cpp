@@ -54,6 +54,32 @@ TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
   EXPECT_TRUE(r1.faults.empty() && r4.faults.empty());
 }
 
+// Claims (ii) and (iii) of section 5.1: the measured joint torques stand in for the link
+// dynamics, so a payload change and an external force on the links do not enter eq. 10's error
+// dynamics. 5 kg added at the tip and 20 N pushing it sideways from t = 5 s: JTF's final error
+// stays within the 5e-4 rad of the control period (first test), while the PD, which has only its
+// stiffness against them, moves by the extra static torque over k_P (10-50 N·m / 2000 N·m/rad =
+// 5-25 mrad; asserted > 2 mrad in every joint).
+TEST(ArmRun, JtfRejectsAPayloadChangeAndATipForce) {
+  const auto disturbed = [](ArmControllerKind kind) {
+    ArmRunOptions o = options(kind, 10.0);
+    o.payload_step_kg = 5.0;
+    o.tip_force_N = {20.0, 0.0, 0.0};
+    o.disturbance_start_s = 5.0;
+    return run_arm({}, o);
+  };
+  const ArmRunResult pd_free = run_arm({}, options(ArmControllerKind::kPd, 10.0));
+  const ArmRunResult pd_disturbed = disturbed(ArmControllerKind::kPd);
+  const ArmRunResult jtf_disturbed = disturbed(ArmControllerKind::kJtf);
+  print("pd", pd_free);
+  print("pd, 5 kg + 20 N from 5 s", pd_disturbed);
+  print("jtf, 5 kg + 20 N from 5 s", jtf_disturbed);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_LT(jtf_disturbed.final_error_rad[i], 5e-4);
+    EXPECT_GT(pd_disturbed.final_error_rad[i], pd_free.final_error_rad[i] + 2e-3);
+  }
+}
+
 // 30 % sensor gain errors and 5 N·m offsets: plain JTF feeds back the wrong joint torque, an
 // error torque (alpha - 1) tau_S + beta of several N·m that the rotor loop turns into a steady
 // error of about that / (J G_P) (5 N·m / 400 N·m/rad = 0.0125 rad), far above the 5e-4 rad the

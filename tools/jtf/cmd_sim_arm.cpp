@@ -96,6 +96,9 @@ void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
   sim.add_flag("--no-projection", o.no_projection, "arm, adaptive: without eq. 25's projection");
   sim.add_option("--alpha-bar", o.alpha_bar, "arm, adaptive: eq. 25's bound on |alpha_hat| (2)");
   sim.add_option("--alpha-hat0", o.alpha_hat0, "arm, adaptive: alpha_hat at the start (1)");
+  sim.add_option("--payload-step", o.payload_step_kg, "arm: kg added to the payload at T/2");
+  sim.add_option("--tip-force", o.tip_force_N, "arm: FX,FY,FZ (N, base axes) on the tip from T/2")
+      ->delimiter(',');
 }
 
 int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
@@ -118,6 +121,12 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   run.adaptive.projection = !o.no_projection;
   run.adaptive.alpha_bar = o.alpha_bar;
   run.alpha_hat0_scale = o.alpha_hat0;
+  run.payload_step_kg = o.payload_step_kg;
+  if (!o.tip_force_N.empty()) {
+    if (o.tip_force_N.size() != 3) throw InputError("--tip-force: give FX,FY,FZ in N");
+    for (std::size_t i = 0; i < 3; ++i) run.tip_force_N[i] = o.tip_force_N[i];
+  }
+  run.disturbance_start_s = 0.5 * run.seconds;
   sim::ArmConfig arm;
   if (!config_path.empty()) arm = closed_loop::load_arm_config(config_path, arm);
   const ArmRunResult r = closed_loop::run_arm(arm, run);  // validates before anything is written

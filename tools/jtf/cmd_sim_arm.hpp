@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace jtf::tools {
 
@@ -13,12 +14,14 @@ struct SimArmOptions {
   double gain_error = 0.0;
   double offset_error_Nm = 0.0;
   bool no_projection = false;
-  double alpha_bar = 2.0;   // eq. 25's bound on |alpha_hat_i|
-  double alpha_hat0 = 1.0;  // alpha_hat_i at the start (1: the nominal calibration)
+  double alpha_bar = 2.0;           // eq. 25's bound on |alpha_hat_i|
+  double alpha_hat0 = 1.0;          // alpha_hat_i at the start (1: the nominal calibration)
+  double payload_step_kg = 0.0;     // added at half the run
+  std::vector<double> tip_force_N;  // FX,FY,FZ on the tip from half the run
 };
 
 // Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
-// --alpha-hat0 on `sim`.
+// --alpha-hat0, --payload-step, --tip-force on `sim`.
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
 
 // config_path "" (the default arm), seconds 0 (10 s), seed < 0 (1); csv/svg "" for none.
