@@ -53,7 +53,7 @@ void check_options(const ArmRunOptions& o) {
   const auto bad = [](const char* key, const char* why) {
     throw InputError(std::string(key) + ": " + why);
   };
-  if (!(o.seconds > 0.0 && o.seconds <= 3600.0)) bad("--seconds", "must be in (0, 3600] s");
+  if (!(o.seconds >= 0.01 && o.seconds <= 3600.0)) bad("--seconds", "must be in [0.01, 3600] s");
   if (!(o.control_rate_Hz >= 10.0 && o.control_rate_Hz <= 1.0e5))
     bad("--rate", "must be in [10, 1e5] Hz");
   if (!(o.gain_error >= 0.0 && o.gain_error <= 0.9)) bad("--gain-error", "must be in [0, 0.9]");

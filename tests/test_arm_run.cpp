@@ -36,10 +36,13 @@ void print(const char* what, const ArmRunResult& r) {
 }
 
 // With exact parameters eq. 10 makes e'' + G_D e' + G_P e = 0 from e(0) = 0: the only error left
-// is the control period's (the torques are held for dt: the measured tau_J lags by dt / 2, an
-// error torque of |tau_J'| dt / 2 <= 420 N·m/s * 0.5 ms for this trajectory, so e <= 0.21 / (J G_P)
-// = 5e-4 rad at 1 kHz) and it is first order in dt: four times the rate, a quarter of the error
-// (asserted below 0.35 of it). The error converges to zero as dt does.
+// is the control period's. The torques are held for dt, so the measured tau_J lags by dt / 2: an
+// error torque of |tau'| dt / 2, with |tau_M'| below 100 N·m/s after the first second of this
+// trajectory (jtf sim arm --csv: 615 N·m/s only while it takes up theta_d''(0)), so at 1 kHz
+// e <= 100 * 0.5e-3 / (J G_P) = 0.05 / 400 = 1.25e-4 rad. It is first order in dt: four times
+// the rate, a quarter of the error (asserted below 0.35 of it), so it converges to zero with dt.
+constexpr double kHeldTorqueErrorBound_rad = 1.25e-4;
+
 TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
   ArmRunOptions o = options(ArmControllerKind::kJtf, 10.0);
   const ArmRunResult r1 = run_arm(jtf::sim::ArmConfig{}, o);
@@ -48,7 +51,7 @@ TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
   print("jtf, exact, 1 kHz", r1);
   print("jtf, exact, 4 kHz", r4);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_LT(r1.final_error_rad[i], 5e-4);
+    EXPECT_LT(r1.final_error_rad[i], kHeldTorqueErrorBound_rad);
     EXPECT_LT(r4.final_error_rad[i], 0.35 * r1.final_error_rad[i]);
   }
   EXPECT_TRUE(r1.faults.empty() && r4.faults.empty());
@@ -57,7 +60,7 @@ TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
 // Claims (ii) and (iii) of section 5.1: the measured joint torques stand in for the link
 // dynamics, so a payload change and an external force on the links do not enter eq. 10's error
 // dynamics. 5 kg added at the tip and 20 N pushing it sideways from t = 5 s: JTF's final error
-// stays within the 5e-4 rad of the control period (first test), while the PD, which has only its
+// stays within the control period's bound (first test), while the PD, which has only its
 // stiffness against them, moves by the extra static torque over k_P (10-50 N·m / 2000 N·m/rad =
 // 5-25 mrad; asserted > 2 mrad in every joint).
 TEST(ArmRun, JtfRejectsAPayloadChangeAndATipForce) {
@@ -75,24 +78,24 @@ TEST(ArmRun, JtfRejectsAPayloadChangeAndATipForce) {
   print("pd, 5 kg + 20 N from 5 s", pd_disturbed);
   print("jtf, 5 kg + 20 N from 5 s", jtf_disturbed);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_LT(jtf_disturbed.final_error_rad[i], 5e-4);
+    EXPECT_LT(jtf_disturbed.final_error_rad[i], kHeldTorqueErrorBound_rad);
     EXPECT_GT(pd_disturbed.final_error_rad[i], pd_free.final_error_rad[i] + 2e-3);
   }
 }
 
 // 30 % sensor gain errors and 5 N·m offsets: plain JTF feeds back the wrong joint torque, an
 // error torque (alpha - 1) tau_S + beta of several N·m that the rotor loop turns into a steady
-// error of about that / (J G_P) (5 N·m / 400 N·m/rad = 0.0125 rad), far above the 5e-4 rad the
-// control period leaves (test above, asserted 10x). The adaptive JTF learns alpha and beta: at the
-// end of the 30 s run its final error (RMS over the last 3 s) is under a third of plain JTF's in
-// every joint (the criterion).
+// error of about that / (J G_P) (5 N·m / 400 N·m/rad = 0.0125 rad), far above the 1.25e-4 rad
+// the control period leaves (test above, asserted 10x). The adaptive JTF learns alpha and beta: at
+// the end of the 30 s run its final error (RMS over the last 3 s) is under a third of plain JTF's
+// in every joint (the criterion).
 TEST(ArmRun, AdaptiveJtfLearnsUncalibratedSensors) {
   const ArmRunResult jtf = run_arm({}, options(ArmControllerKind::kJtf, 30.0, 0.3, 5.0));
   const ArmRunResult adaptive = run_arm({}, options(ArmControllerKind::kAdaptive, 30.0, 0.3, 5.0));
   print("jtf, 30 % gains, 5 N·m offsets", jtf);
   print("adaptive, 30 % gains, 5 N·m offsets", adaptive);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_GT(jtf.final_error_rad[i], 10.0 * 5e-4);
+    EXPECT_GT(jtf.final_error_rad[i], 10.0 * kHeldTorqueErrorBound_rad);
     EXPECT_LT(adaptive.final_error_rad[i], jtf.final_error_rad[i] / 3.0);
   }
   EXPECT_TRUE(adaptive.faults.empty());

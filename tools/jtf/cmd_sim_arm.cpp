@@ -113,7 +113,7 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   else
     throw InputError("--controller: must be pd, jtf or adaptive, got '" + o.controller + "'");
   if (!std::isfinite(seconds) || seconds < 0.0)
-    throw InputError("--seconds: must be in (0, 3600] s");
+    throw InputError("--seconds: must be in [0.01, 3600] s");
   run.seconds = seconds == 0.0 ? 10.0 : seconds;
   if (seed >= 0) run.seed = static_cast<std::uint64_t>(seed);
   run.gain_error = o.gain_error;
