@@ -62,6 +62,7 @@ void check_options(const ArmRunOptions& o) {
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
   if (!(std::abs(o.alpha_hat0_scale) <= 10.0)) bad("--alpha-hat0", "must be within [-10, 10]");
+  if (!(std::abs(o.initial_error_rad) <= 1.0)) bad("initial_error_rad", "must be within 1 rad");
   if (!(o.payload_step_kg >= 0.0 && o.payload_step_kg <= 1000.0))
     bad("--payload-step", "must be in [0, 1000] kg");
   for (double f : o.tip_force_N)
@@ -99,7 +100,8 @@ ArmRunResult run_arm(const sim::ArmConfig& arm_config, const ArmRunOptions& o) {
   sim::Arm arm(c);
   // At rest with the rotors (what the encoders read) on theta_d(0): the links hang g(q) / k_z
   // below them (a contraction by |dg/dq| / k_z ~ 1e-3: five iterations reach rounding).
-  const Eigen::VectorXd theta0 = reference_at(0.0, n, o.amplitude_rad).theta_rad;
+  const Eigen::VectorXd theta0 = reference_at(0.0, n, o.amplitude_rad).theta_rad +
+                                 Eigen::VectorXd::Constant(n, o.initial_error_rad);
   Eigen::VectorXd q0 = theta0;
   for (int it = 0; it < 5; ++it) q0 = theta0 - arm.link_gravity(q0) / c.sensor_stiffness_Nm_per_rad;
   arm.set_rest(q0);

@@ -28,6 +28,7 @@ struct ArmRunOptions {
   double offset_error_Nm = 0.0;     // each offset: offset_error_Nm u N·m equivalent, |u| <= 1
   std::uint64_t seed = 1;           // draws u
   double amplitude_rad = 0.5;       // A of the trajectory
+  double initial_error_rad = 0.0;   // the arm starts at rest this far beyond theta_d(0)
   double torque_limit_Nm = 2000.0;  // |tau_M| clipped here (a fault "torque_limit" if reached)
   arm_control::PdGains pd;
   arm_control::JtfGains jtf;

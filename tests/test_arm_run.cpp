@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "closed_loop/arm_run.hpp"
@@ -55,6 +56,39 @@ TEST(ArmRun, JtfWithExactParametersConvergesToZeroError) {
     EXPECT_LT(r4.final_error_rad[i], 0.35 * r1.final_error_rad[i]);
   }
   EXPECT_TRUE(r1.faults.empty() && r4.faults.empty());
+}
+
+// Started 0.05 rad beyond theta_d(0) in every joint, eq. 10 with exact parameters gives each joint
+// e'' + G_D e' + G_P e = 0 with G_D = 2 w, G_P = w^2 (w = 20 rad/s: critical damping) and e(0) =
+// -0.05 rad, e'(0) = 0 (the arm at rest, theta_d'(0) = 0): e(t) = -0.05 (1 + w t) e^{-w t}. The
+// trace departs from it only by the held torque's lag (first test): while the sensor springs wind
+// up in the first tens of ms tau_J changes by kN·m/s and the base joint lags by 1.7 mrad at 1 kHz
+// (3 % of e(0); asserted < 10 %). The lag is first order in dt (a quarter at 4 kHz) but the
+// sensors' compliance adds a part that is not (measured: 0.32 of it at 4 kHz; asserted < 0.5).
+// The error then dies out to the control period's floor: it converges to zero.
+TEST(ArmRun, JtfErrorFromAnInitialOffsetDecaysAsTheDesignedLoop) {
+  double departure[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    ArmRunOptions o = options(ArmControllerKind::kJtf, 3.0);
+    o.control_rate_Hz = k == 0 ? 1000.0 : 4000.0;
+    o.initial_error_rad = 0.05;
+    o.trace_every = 1;
+    const ArmRunResult r = run_arm({}, o);
+    const double w = std::sqrt(o.jtf.G_P_per_s2);
+    ASSERT_NEAR(o.jtf.G_D_per_s, 2.0 * w, 1e-12);
+    for (const auto& row : r.trace)
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double e = row.theta_d_rad[i] - row.theta_rad[i];
+        const double designed = -0.05 * (1.0 + w * row.t_s) * std::exp(-w * row.t_s);
+        departure[k] = std::max(departure[k], std::abs(e - designed));
+      }
+    std::printf("%.0f Hz: largest departure from the designed response %.3e rad\n",
+                o.control_rate_Hz, departure[k]);
+    print("jtf, 0.05 rad initial error", r);
+    for (double e : r.final_error_rad) EXPECT_LT(e, kHeldTorqueErrorBound_rad);
+  }
+  EXPECT_LT(departure[0], 0.1 * 0.05);
+  EXPECT_LT(departure[1], 0.5 * departure[0]);
 }
 
 // Claims (ii) and (iii) of section 5.1: the measured joint torques stand in for the link
