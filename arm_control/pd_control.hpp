@@ -7,7 +7,8 @@ namespace jtf::arm_control {
 
 struct PdGains {
   double kp_Nm_per_rad = 2000.0;
-  double kd_Nms_per_rad = 90.0;  // about critical damping for the rotor + the links (~1 kg m^2)
+  // damping ratio 0.8 on the last joint (rotor + link 1.6 kg m^2), 0.26 on the base (15 kg m^2)
+  double kd_Nms_per_rad = 90.0;
 };
 
 inline Vec pd_control(const PdGains& g, const ArmMeasurement& y, const ArmReference& r) {
