@@ -120,9 +120,12 @@ TEST(ArmRun, JtfRejectsAPayloadChangeAndATipForce) {
 // 30 % sensor gain errors and 5 N·m offsets: plain JTF feeds back the wrong joint torque, an
 // error torque (alpha - 1) tau_S + beta of several N·m that the rotor loop turns into a steady
 // error of about that / (J G_P) (5 N·m / 400 N·m/rad = 0.0125 rad), far above the 1.25e-4 rad
-// the control period leaves (test above, asserted 10x). The adaptive JTF learns alpha and beta: at
-// the end of the 30 s run its final error (RMS over the last 3 s) is under a third of plain JTF's
-// in every joint (the criterion).
+// the control period leaves (test above, asserted 10x). The adaptive JTF learns alpha and beta:
+// with s slow, J s' + L s ~ the torque error, so eq. 17 shrinks an offset error with the time
+// constant L / gamma_beta = 40 / 10 = 4 s and a gain error with L / (gamma_alpha tau_S^2) = 2.5 s
+// at the 40 N·m gravity joints (longer where tau_S is small, but there the gain error matters
+// less). 30 s is 7 of the 4 s time constants: at the end of the run the adaptive final error (RMS
+// over the last 3 s) must be under a third of plain JTF's in every joint (the criterion).
 TEST(ArmRun, AdaptiveJtfLearnsUncalibratedSensors) {
   const ArmRunResult jtf = run_arm({}, options(ArmControllerKind::kJtf, 30.0, 0.3, 5.0));
   const ArmRunResult adaptive = run_arm({}, options(ArmControllerKind::kAdaptive, 30.0, 0.3, 5.0));
