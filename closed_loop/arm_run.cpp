@@ -17,26 +17,6 @@ using arm_control::Params;
 using arm_control::RotorModel;
 using arm_control::Vec;
 
-RotorModel rotor_model_of(const sim::ArmConfig& c) {
-  const int n = static_cast<int>(c.joints.size());
-  RotorModel m;
-  m.twist_rad.resize(n);
-  m.gear_ratio.resize(n);
-  m.rotor_inertia_kgm2.resize(n);
-  m.viscous_Nms_per_rad.resize(n);
-  m.coulomb_Nm.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const sim::ArmJointConfig& j = c.joints[static_cast<std::size_t>(i)];
-    m.twist_rad(i) = j.twist_rad;
-    m.gear_ratio(i) = j.gear_ratio;
-    m.rotor_inertia_kgm2(i) = j.rotor_inertia_kgm2;
-    m.viscous_Nms_per_rad(i) = j.viscous_Nms_per_rad;
-    m.coulomb_Nm(i) = j.coulomb_Nm;
-  }
-  m.coulomb_velocity_rad_s = c.coulomb_velocity_rad_s;
-  return m;
-}
-
 ArmReference reference_at(double t, int n, double A) {
   ArmReference r{Vec(n), Vec(n), Vec(n)};
   for (int i = 0; i < n; ++i) {
@@ -70,6 +50,26 @@ void check_options(const ArmRunOptions& o) {
 }
 
 }  // namespace
+
+arm_control::RotorModel rotor_model_of(const sim::ArmConfig& c) {
+  const int n = static_cast<int>(c.joints.size());
+  arm_control::RotorModel m;
+  m.twist_rad.resize(n);
+  m.gear_ratio.resize(n);
+  m.rotor_inertia_kgm2.resize(n);
+  m.viscous_Nms_per_rad.resize(n);
+  m.coulomb_Nm.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const sim::ArmJointConfig& j = c.joints[static_cast<std::size_t>(i)];
+    m.twist_rad(i) = j.twist_rad;
+    m.gear_ratio(i) = j.gear_ratio;
+    m.rotor_inertia_kgm2(i) = j.rotor_inertia_kgm2;
+    m.viscous_Nms_per_rad(i) = j.viscous_Nms_per_rad;
+    m.coulomb_Nm(i) = j.coulomb_Nm;
+  }
+  m.coulomb_velocity_rad_s = c.coulomb_velocity_rad_s;
+  return m;
+}
 
 ArmRunResult run_arm(const sim::ArmConfig& arm_config, const ArmRunOptions& o) {
   check_options(o);

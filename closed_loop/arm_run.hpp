@@ -65,6 +65,10 @@ struct ArmRunResult {
   std::vector<ArmTraceRow> trace;
 };
 
+// The rotor half-model of an arm description: what the controllers are told (twists, gear
+// ratios, rotor inertias, friction).
+arm_control::RotorModel rotor_model_of(const sim::ArmConfig& arm);
+
 // Throws jtf::InputError for a bad arm or bad options (naming the option).
 ArmRunResult run_arm(const sim::ArmConfig& arm, const ArmRunOptions& options);
 

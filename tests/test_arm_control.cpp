@@ -8,6 +8,7 @@
 #include "arm_control/adaptive_jtf.hpp"
 #include "arm_control/jtf_inverse_dynamics.hpp"
 #include "arm_control/pd_control.hpp"
+#include "closed_loop/arm_run.hpp"
 #include "common/constants.hpp"
 #include "sim/arm/arm.hpp"
 #include "sim/random.hpp"
@@ -33,19 +34,7 @@ Vec random_vec(jtf::sim::Rng& rng, int n, double scale) {
   return v;
 }
 
-RotorModel model_of(const jtf::sim::ArmConfig& c) {
-  const int n = static_cast<int>(c.joints.size());
-  RotorModel m{Vec(n), Vec(n), Vec(n), Vec(n), Vec(n), c.coulomb_velocity_rad_s};
-  for (int i = 0; i < n; ++i) {
-    const auto& j = c.joints[static_cast<std::size_t>(i)];
-    m.twist_rad(i) = j.twist_rad;
-    m.gear_ratio(i) = j.gear_ratio;
-    m.rotor_inertia_kgm2(i) = j.rotor_inertia_kgm2;
-    m.viscous_Nms_per_rad(i) = j.viscous_Nms_per_rad;
-    m.coulomb_Nm(i) = j.coulomb_Nm;
-  }
-  return m;
-}
+RotorModel model_of(const jtf::sim::ArmConfig& c) { return jtf::closed_loop::rotor_model_of(c); }
 
 jtf::sim::ArmConfig seven_joint_arm() {
   jtf::sim::ArmConfig c;
