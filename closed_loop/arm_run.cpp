@@ -41,7 +41,8 @@ void check_options(const ArmRunOptions& o) {
     bad("--offset-error", "must be in [0, 100] N·m");
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
-  if (!(std::abs(o.alpha_hat0_scale) <= 10.0)) bad("--alpha-hat0", "must be within [-10, 10]");
+  if (!std::isnan(o.alpha_hat0) && !(std::abs(o.alpha_hat0) <= 10.0))
+    bad("--alpha-hat0", "must be within [-10, 10]");
   if (!(std::abs(o.initial_error_rad) <= 1.0)) bad("initial_error_rad", "must be within 1 rad");
   if (!(o.payload_step_kg >= 0.0 && o.payload_step_kg <= 1000.0))
     bad("--payload-step", "must be in [0, 1000] kg");
@@ -92,7 +93,8 @@ ArmRunResult run_arm(const sim::ArmConfig& arm_config, const ArmRunOptions& o) {
   const RotorModel model = rotor_model_of(c);
   const arm_control::SensorCalibration nominal{Vec::Ones(n), Vec::Zero(n)};
   Params rho_hat0 = arm_control::rotor_parameters(model, nominal.alpha, nominal.beta_Nm);
-  for (int i = 0; i < n; ++i) rho_hat0(param_index(i, Param::kAlpha)) *= o.alpha_hat0_scale;
+  const double alpha_hat0 = std::isnan(o.alpha_hat0) ? 1.0 / (1.0 + o.gain_error) : o.alpha_hat0;
+  for (int i = 0; i < n; ++i) rho_hat0(param_index(i, Param::kAlpha)) = alpha_hat0;
   const Params rho_true = arm_control::rotor_parameters(model, alpha_true, beta_true);
   arm_control::AdaptiveJtf adaptive(model, o.adaptive, rho_hat0);
   const Params gamma = adaptive.gamma();

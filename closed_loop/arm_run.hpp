@@ -8,6 +8,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,11 @@ struct ArmRunOptions {
   arm_control::PdGains pd;
   arm_control::JtfGains jtf;
   arm_control::AdaptiveGains adaptive;
-  double alpha_hat0_scale = 1.0;  // adaptive: alpha_hat_i starts here (the nominal: 1)
+  // adaptive: alpha_hat_i at the start. NaN (the default): the lowest gain the sensors may have,
+  // 1 / (1 + gain_error), so the torque fed back is never over-estimated at the start: on the
+  // default arm eq. 24 allows alpha_hat / alpha only up to 1 / sigma(R) = 1.058 (the base joint),
+  // and plain JTF's alpha_hat = 1 with a sensor gain 6 % too high already breaks it.
+  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
   // Disturbances d(t) from disturbance_start_s on: a payload added at the tip, a force on it
   // (base coordinates).
   double payload_step_kg = 0.0;

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "closed_loop/arm_run.hpp"
 #include "sim/arm/arm.hpp"
@@ -127,15 +129,31 @@ TEST(ArmRun, JtfRejectsAPayloadChangeAndATipForce) {
 // less). 30 s is 7 of the 4 s time constants: at the end of the run the adaptive final error (RMS
 // over the last 3 s) must be under a third of plain JTF's in every joint (the criterion).
 TEST(ArmRun, AdaptiveJtfLearnsUncalibratedSensors) {
-  const ArmRunResult jtf = run_arm({}, options(ArmControllerKind::kJtf, 30.0, 0.3, 5.0));
-  const ArmRunResult adaptive = run_arm({}, options(ArmControllerKind::kAdaptive, 30.0, 0.3, 5.0));
+  ArmRunOptions jtf_options = options(ArmControllerKind::kJtf, 30.0, 0.3, 5.0);
+  ArmRunOptions adaptive_options = options(ArmControllerKind::kAdaptive, 30.0, 0.3, 5.0);
+  const ArmRunResult jtf = run_arm({}, jtf_options);
+  const ArmRunResult adaptive = run_arm({}, adaptive_options);
   print("jtf, 30 % gains, 5 N·m offsets", jtf);
   print("adaptive, 30 % gains, 5 N·m offsets", adaptive);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_GT(jtf.final_error_rad[i], 10.0 * kHeldTorqueErrorBound_rad);
     EXPECT_LT(adaptive.final_error_rad[i], jtf.final_error_rad[i] / 3.0);
   }
-  EXPECT_TRUE(adaptive.faults.empty());
+  EXPECT_TRUE(jtf.faults.empty() && adaptive.faults.empty());
+
+  // Seed 2 draws the base joint's sensor gain 24 % too high (alpha_1 = 0.805): plain JTF feeds
+  // back 1 / 0.805 = 1.24 times the joint torque, beyond eq. 24's 1 / sigma(R) = 1.058 (see the
+  // projection test), and the base joint's sensor mode runs away to the torque limit. The
+  // adaptive JTF starts from alpha_hat = 1 / 1.3 (never above the truth) and tracks.
+  jtf_options.seed = adaptive_options.seed = 2;
+  const ArmRunResult jtf2 = run_arm({}, jtf_options);
+  const ArmRunResult adaptive2 = run_arm({}, adaptive_options);
+  print("jtf, seed 2", jtf2);
+  print("adaptive, seed 2", adaptive2);
+  EXPECT_EQ(jtf2.faults, std::vector<std::string>{"torque_limit"});
+  EXPECT_TRUE(adaptive2.faults.empty());
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_LT(adaptive2.final_error_rad[i], jtf2.final_error_rad[i] / 3.0);
 }
 
 // Eq. 19: V = 1/2 s^T M_R s + 1/2 rho~^T Gamma^-1 rho~ has V' = -s^T L s <= 0. Sampled once per
@@ -175,7 +193,7 @@ TEST(ArmRun, StorageFunctionNeverIncreasesBeyondTheIntegrationError) {
 TEST(ArmRun, ProjectionKeepsAlphaHatWithinItsBound) {
   ArmRunOptions o = options(ArmControllerKind::kAdaptive, 20.0, 0.0, 5.0);
   o.adaptive.alpha_bar = 1.03;
-  o.alpha_hat0_scale = 1.03;
+  o.alpha_hat0 = 1.03;
   o.trace_every = 100;
   const ArmRunResult with = run_arm({}, o);
   o.adaptive.projection = false;

@@ -95,7 +95,8 @@ void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
                  "arm: each sensor's offset up to this many N·m equivalent");
   sim.add_flag("--no-projection", o.no_projection, "arm, adaptive: without eq. 25's projection");
   sim.add_option("--alpha-bar", o.alpha_bar, "arm, adaptive: eq. 25's bound on |alpha_hat| (2)");
-  sim.add_option("--alpha-hat0", o.alpha_hat0, "arm, adaptive: alpha_hat at the start (1)");
+  sim.add_option("--alpha-hat0", o.alpha_hat0,
+                 "arm, adaptive: alpha_hat at the start (1 / (1 + gain error))");
   sim.add_option("--payload-step", o.payload_step_kg, "arm: kg added to the payload at T/2");
   sim.add_option("--tip-force", o.tip_force_N, "arm: FX,FY,FZ (N, base axes) on the tip from T/2")
       ->delimiter(',');
@@ -120,7 +121,7 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   run.offset_error_Nm = o.offset_error_Nm;
   run.adaptive.projection = !o.no_projection;
   run.adaptive.alpha_bar = o.alpha_bar;
-  run.alpha_hat0_scale = o.alpha_hat0;
+  run.alpha_hat0 = o.alpha_hat0;
   run.payload_step_kg = o.payload_step_kg;
   if (!o.tip_force_N.empty()) {
     if (o.tip_force_N.size() != 3) throw InputError("--tip-force: give FX,FY,FZ in N");

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,9 @@ struct SimArmOptions {
   double gain_error = 0.0;
   double offset_error_Nm = 0.0;
   bool no_projection = false;
-  double alpha_bar = 2.0;           // eq. 25's bound on |alpha_hat_i|
-  double alpha_hat0 = 1.0;          // alpha_hat_i at the start (1: the nominal calibration)
-  double payload_step_kg = 0.0;     // added at half the run
+  double alpha_bar = 2.0;                                        // eq. 25's bound on |alpha_hat_i|
+  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();  // NaN: 1 / (1 + gain_error)
+  double payload_step_kg = 0.0;                                  // added at half the run
   std::vector<double> tip_force_N;  // FX,FY,FZ on the tip from half the run
 };
 
