@@ -39,6 +39,9 @@ target_link_libraries(test_can_contract_socketcan PRIVATE jtf_hal_linux jtf_host
                       GTest::gtest_main)
 # sim/ and the rig's YAML.
 jtf_test(test_plant LABEL unit LINK jtf_sim)
+jtf_test(test_arm LABEL unit LINK jtf_sim_arm)
+jtf_test(test_arm_yaml LABEL unit LINK jtf_closed_loop_arm)
+jtf_test(test_arm_control LABEL unit LINK jtf_closed_loop_arm)
 jtf_test(test_rig_config LABEL unit LINK jtf_closed_loop)
 # Host tools.
 jtf_test(test_sensor_tools LABEL unit LINK jtf_sensor)
@@ -53,6 +56,7 @@ jtf_test(test_experiments_through_drive LABEL simulation LINK jtf_closed_loop_ci
 jtf_test(test_can_protocol LABEL simulation LINK jtf_can_sim)
 jtf_test(test_ident LABEL simulation LINK jtf_ident jtf_closed_loop)  # runs made on the sim
 jtf_test(test_autotune LABEL simulation LINK jtf_autotune)
+jtf_test(test_arm_run LABEL simulation LINK jtf_closed_loop_arm)
 
 # The command line: exit codes and the JSON keys.
 add_test(NAME cli_rejects_bad_input

@@ -1,0 +1,34 @@
+// `jtf sim arm`: the simulated n-joint arm under pd, jtf (eq. 10) or adaptive (eqs. 15-17, 25)
+// control tracking a smooth trajectory in every joint; one JSON line on stdout.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jtf::tools {
+
+struct SimArmOptions {
+  std::string controller = "jtf";
+  double gain_error = 0.0;
+  double offset_error_Nm = 0.0;
+  bool no_projection = false;
+  double alpha_bar = 2.0;                                        // eq. 25's bound on |alpha_hat_i|
+  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();  // NaN: 1 / (1 + gain_error)
+  double payload_step_kg = 0.0;                                  // added at half the run
+  std::vector<double> tip_force_N;  // FX,FY,FZ on the tip from half the run
+};
+
+// Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
+// --alpha-hat0, --payload-step, --tip-force on `sim`.
+void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
+
+// config_path "" (the default arm), seconds 0 (10 s), no seed (1); csv/svg "" for none.
+int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
+                std::optional<std::uint64_t> seed, const std::string& csv_path,
+                const std::string& svg_path);
+
+}  // namespace jtf::tools
