@@ -17,21 +17,33 @@ packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbench
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
           libsocketcan-dev pkg-config can-utils clang libclang-rt-14-dev clang-format
           clang-tidy gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-          qemu-system-arm rt-tests)
+          qemu-system-arm rt-tests libcpp-httplib-dev nodejs chromium chromium-driver)
 flash_packages=(stlink-tools openocd dfu-util)
 
 install_missing() {
-  local missing=()
+  local missing=() sudo=""
+  [[ $(id -u) -eq 0 ]] || sudo="sudo"
   for p in "${packages[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
     echo "installing: ${missing[*]}"
-    local sudo=""
-    [[ $(id -u) -eq 0 ]] || sudo="sudo"
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
   fi
+  # npm: Debian's package, unless the installed nodejs brings its own (NodeSource's conflicts).
+  command -v npm >/dev/null || DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq npm >/dev/null
+  install_web
+}
+
+# uPlot (jointctl scope's page, out/index.html) from the npm registry at the version of
+# tools/jointctl/scope/package-lock.json, into build/web (git-ignored); the build fetches nothing.
+install_web() {
+  local lock=tools/jointctl/scope/package-lock.json
+  cmp -s "$lock" build/web/package-lock.json && [[ -f build/web/node_modules/uplot/dist/uPlot.iife.min.js ]] && return
+  mkdir -p build/web
+  cp tools/jointctl/scope/package.json "$lock" build/web/
+  (cd build/web && npm ci --no-audit --no-fund --silent)
 }
 
 build() {
