@@ -105,3 +105,4 @@ jtf_test(test_fault_matrix LABEL simulation LINK jtf_closed_loop jtf_can jtf_hal
 jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
+jtf_test(test_scope_stream LABEL unit LINK jtf_scope)

@@ -1,3 +1,24 @@
+# cpp-httplib (Debian's libcpp-httplib-dev): its CMake package where it has one, else pkg-config.
+find_package(httplib CONFIG QUIET)
+if(httplib_FOUND)
+  set(JTF_HTTPLIB httplib::httplib)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  set(JTF_HTTPLIB PkgConfig::CPP_HTTPLIB)
+endif()
+
+# Where jointctl scope finds its page and uPlot (tools/run.sh installs uPlot into build/web;
+# nothing is fetched here).
+set(JTF_UPLOT_DIR ${PROJECT_SOURCE_DIR}/build/web/node_modules/uplot/dist CACHE PATH
+    "uPlot's dist directory (npm package uplot)")
+
+add_library(jtf_scope STATIC replay_bus.cpp scope_stream.cpp scope_server.cpp)
+target_include_directories(jtf_scope PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jtf_scope PUBLIC jtf_can_client PRIVATE ${JTF_HTTPLIB} jtf_host_flags)
+
 add_executable(jointctl main.cpp)
-target_link_libraries(jointctl PRIVATE jtf_can_client CLI11::CLI11)
+target_compile_definitions(jointctl PRIVATE
+  JTF_SCOPE_PAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scope" JTF_UPLOT_DIR="${JTF_UPLOT_DIR}")
+target_link_libraries(jointctl PRIVATE jtf_scope jtf_can_client CLI11::CLI11)
 target_link_libraries(jointctl PRIVATE jtf_host_flags)

@@ -1,7 +1,8 @@
 // jointctl: the host client of a joint on the robot bus (like moteus_tool / odrivetool).
 //   jointctl --can vcan0 --node 1 enable | disable | pos RAD [--vel V --tau T] | torque NM |
 //            jtf on|off | clear | get NAME | set NAME VALUE | save | monitor [--seconds S] |
-//            decode (a candump log on stdin) | dbc | doc
+//            decode (a candump log on stdin) | dbc | doc |
+//            scope [--nodes 1,2] [--port 8765] [--replay LOG [--as-fast-as-possible]]
 // Exit codes: 0 ok, 1 the joint refused or did not answer, 2 bad input.
 #include <CLI/CLI.hpp>
 
@@ -9,11 +10,15 @@
 #include <cmath>
 #include <iostream>
 
+#include "common/input_error.hpp"
+
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
 #include "hal/linux/socketcan.hpp"
 #include "tools/can/bus_client.hpp"
 #include "tools/can/can_text.hpp"
+#include "tools/jointctl/replay_bus.hpp"
+#include "tools/jointctl/scope_server.hpp"
 
 namespace {
 
@@ -77,6 +82,19 @@ int main(int argc, char** argv) {
   auto* dbc = app.add_subcommand("dbc", "print the DBC file for --node");
   auto* doc = app.add_subcommand("doc", "print the frame and parameter tables (Markdown)");
   auto* faults_doc = app.add_subcommand("faults", "print the fault table (Markdown)");
+  std::vector<int> scope_nodes;
+  ScopeOptions scope_options;
+  std::string replay_path;
+  bool as_fast_as_possible = false;
+  auto* scope = app.add_subcommand("scope", "plot live telemetry in the browser (docs/scope.md)");
+  scope->add_option("--nodes", scope_nodes, "node ids to plot, e.g. 1,2,3 (default: all)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 63));
+  scope->add_option("--port", scope_options.port, "HTTP port on 127.0.0.1")
+      ->check(CLI::Range(1, 65535));
+  scope->add_option("--replay", replay_path, "play a candump -l log instead of the bus");
+  scope->add_flag("--as-fast-as-possible", as_fast_as_possible,
+                  "--replay: not at the recorded pace");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -101,6 +119,32 @@ int main(int argc, char** argv) {
   if (*faults_doc) {
     std::cout << markdown_fault_table();
     return 0;
+  }
+  if (*scope) {
+    for (int n : scope_nodes) scope_options.nodes.push_back(static_cast<std::uint8_t>(n));
+    scope_options.page_dir = JTF_SCOPE_PAGE_DIR;
+    scope_options.uplot_dir = JTF_UPLOT_DIR;
+    if (as_fast_as_possible && replay_path.empty()) {
+      std::cerr << "error: --as-fast-as-possible: only with --replay\n";
+      return 2;
+    }
+    try {
+      if (!replay_path.empty()) {
+        ReplayBus replay(read_replay_log(replay_path), as_fast_as_possible);
+        scope_options.source = "replay of " + replay_path;
+        return run_scope(scope_options, replay, &replay);
+      }
+      const std::unique_ptr<hal::linux_can::SocketCan> bus =
+          open_socketcan(interface, scope_options.nodes);
+      scope_options.source = interface;
+      return run_scope(scope_options, *bus, nullptr);
+    } catch (const InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const BusError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    }
   }
   std::optional<Param> param;
   if (*get || *set) {

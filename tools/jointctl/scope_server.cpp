@@ -1,0 +1,131 @@
+#include "tools/jointctl/scope_server.hpp"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "tools/can/bus_client.hpp"
+#include "tools/jointctl/replay_bus.hpp"
+#include "tools/jointctl/scope_stream.hpp"
+
+namespace jtf::can {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out + "\"";
+}
+
+std::string info_json(const ScopeOptions& o, bool replay) {
+  std::string nodes = "[";
+  for (std::size_t i = 0; i < o.nodes.size(); ++i)
+    nodes += (i ? "," : "") + std::to_string(o.nodes[i]);
+  return "{\"source\":" + json_string(o.source) + ",\"replay\":" + (replay ? "true" : "false") +
+         ",\"nodes\":" + nodes + "]}";
+}
+
+}  // namespace
+
+int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) {
+  namespace fs = std::filesystem;
+  for (const fs::path& f : {fs::path(options.page_dir) / "index.html",
+                            fs::path(options.uplot_dir) / "uPlot.iife.min.js"})
+    if (!fs::is_regular_file(f)) {
+      std::cerr << "error: scope: " << f.string()
+                << " is missing (tools/run.sh build installs uPlot into build/web)\n";
+      return 2;
+    }
+  ScopeHub hub;
+  httplib::Server server;
+  server.set_mount_point("/", options.page_dir);
+  server.set_mount_point("/uplot", options.uplot_dir);
+  const std::string info = info_json(options, replay != nullptr);
+  server.Get("/info", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_content(info, "application/json");
+  });
+  server.Get("/events", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    // A replay's page gets everything kept; a live page starts with the next event.
+    struct Reader {
+      std::uint64_t cursor = 0;
+      bool greeted = false;
+    };
+    auto reader = std::make_shared<Reader>();
+    reader->cursor = replay ? hub.oldest() : hub.end();
+    hub.reader_joined();
+    res.set_chunked_content_provider(
+        "text/event-stream", [&hub, reader, info](std::size_t, httplib::DataSink& sink) {
+          if (!reader->greeted) {
+            reader->greeted = true;
+            const std::string hello = sse_event("info", info);
+            if (!sink.write(hello.data(), hello.size())) return false;
+          }
+          const std::string events = hub.wait(reader->cursor, std::chrono::milliseconds(500));
+          if (hub.closed()) return false;
+          const std::string out = events.empty() ? std::string(": keep-alive\n\n") : events;
+          return sink.write(out.data(), out.size());
+        });
+  });
+  if (!server.bind_to_port("127.0.0.1", options.port)) {
+    std::cerr << "error: --port: cannot listen on 127.0.0.1:" << options.port << "\n";
+    return 2;
+  }
+  std::thread http([&] { server.listen_after_bind(); });
+  std::cerr << "jointctl scope: http://127.0.0.1:" << options.port << "/ (" << options.source << ")"
+            << std::endl;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  BusClient client(bus);
+  ScopeStream stream(options.nodes);
+  using Clock = std::chrono::steady_clock;
+  auto last_publish = Clock::now();
+  bool ended = false;
+  std::uint64_t published_frames = 0;
+  while (!g_stop) {
+    if (replay && hub.readers() == 0) {  // a replay waits for its page
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    int received = 0;
+    while (received < 4096) {
+      const std::optional<Message> m = client.poll();
+      if (!m) break;
+      stream.add(*m);
+      ++received;
+    }
+    const bool replay_done = replay && replay->finished() && !ended;
+    if (replay_done || (stream.frames_in() != published_frames &&
+                        Clock::now() - last_publish >= std::chrono::milliseconds(20))) {
+      published_frames = stream.frames_in();
+      std::vector<std::string> events = stream.take();
+      events.push_back(sse_event(replay_done ? "end" : "stats", stream.stats_json()));
+      hub.publish(std::move(events));
+      last_publish = Clock::now();
+      if (replay_done) {
+        ended = true;
+        std::cerr << "jointctl scope: replay done, " << stream.frames_in() << " frames "
+                  << stream.stats_json() << std::endl;
+      }
+    }
+    if (received == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  hub.close();
+  server.stop();
+  http.join();
+  return 0;
+}
+
+}  // namespace jtf::can
