@@ -5,7 +5,7 @@ include(GoogleTest)
 #   jtf_test(<name> LABEL unit|simulation LINK <libraries>...)
 # Labels: unit (one module, fast: `ctest -L unit` is the quick loop), simulation (the servo
 # core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz, realtime
-# (the loop runner against cyclictest).
+# (the loop runner against cyclictest), browser (jointctl scope in chromium headless).
 function(jtf_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "LINK")
   if(NOT arg_LABEL MATCHES "^(unit|simulation)$")
@@ -106,3 +106,13 @@ jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
 jtf_test(test_scope_stream LABEL unit LINK jtf_scope)
+
+# jointctl scope in a real browser (label browser): chromium headless through chromedriver
+# against a replay of tests/data/scope_replay.log (written by make_scope_log).
+add_executable(make_scope_log make_scope_log.cpp)
+target_link_libraries(make_scope_log PRIVATE jtf_can_sim CLI11::CLI11 jtf_host_flags)
+add_test(NAME browser_scope
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_scope.py --jointctl $<TARGET_FILE:jointctl>
+          --log ${CMAKE_CURRENT_SOURCE_DIR}/data/scope_replay.log --nodes 1,2
+          --screenshot ${CMAKE_BINARY_DIR}/scope.png)
+set_tests_properties(browser_scope PROPERTIES LABELS browser TIMEOUT 300)
