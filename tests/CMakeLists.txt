@@ -106,8 +106,9 @@ jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
 jtf_test(test_scope_stream LABEL unit LINK jtf_scope)
+jtf_test(test_json_text LABEL unit LINK jtf_tools_lib)
 
-# jointctl scope in a real browser (label browser): chromium headless through chromedriver
+# jointctl scope and out/index.html in a real browser (label browser): chromium headless via chromedriver
 # against a replay of tests/data/scope_replay.log (written by make_scope_log).
 add_executable(make_scope_log make_scope_log.cpp)
 target_link_libraries(make_scope_log PRIVATE jtf_can_sim CLI11::CLI11 jtf_host_flags)
@@ -116,3 +117,7 @@ add_test(NAME browser_scope
           --log ${CMAKE_CURRENT_SOURCE_DIR}/data/scope_replay.log --nodes 1,2
           --screenshot ${CMAKE_BINARY_DIR}/scope.png)
 set_tests_properties(browser_scope PROPERTIES LABELS browser TIMEOUT 300)
+add_test(NAME browser_demo
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_demo.py --jtf $<TARGET_FILE:jtf>
+          --out ${CMAKE_CURRENT_BINARY_DIR}/browser_demo_out --screenshot ${CMAKE_BINARY_DIR}/demo.png)
+set_tests_properties(browser_demo PROPERTIES LABELS browser TIMEOUT 300)

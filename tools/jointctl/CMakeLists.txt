@@ -8,14 +8,10 @@ else()
   set(JTF_HTTPLIB PkgConfig::CPP_HTTPLIB)
 endif()
 
-# Where jointctl scope finds its page and uPlot (tools/run.sh installs uPlot into build/web;
-# nothing is fetched here).
-set(JTF_UPLOT_DIR ${PROJECT_SOURCE_DIR}/build/web/node_modules/uplot/dist CACHE PATH
-    "uPlot's dist directory (npm package uplot)")
-
+# jointctl scope's page is tools/jointctl/scope/; uPlot: JTF_UPLOT_DIR (tools/CMakeLists.txt).
 add_library(jtf_scope STATIC replay_bus.cpp scope_stream.cpp scope_server.cpp)
 target_include_directories(jtf_scope PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jtf_scope PUBLIC jtf_can_client PRIVATE ${JTF_HTTPLIB} jtf_host_flags)
+target_link_libraries(jtf_scope PUBLIC jtf_can_client PRIVATE jtf_tools_lib ${JTF_HTTPLIB} jtf_host_flags)
 
 add_executable(jointctl main.cpp)
 target_compile_definitions(jointctl PRIVATE

@@ -12,6 +12,7 @@
 #include "tools/can/bus_client.hpp"
 #include "tools/jointctl/replay_bus.hpp"
 #include "tools/jointctl/scope_stream.hpp"
+#include "tools/lib/json_text.hpp"
 
 namespace jtf::can {
 namespace {
@@ -19,21 +20,12 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out + "\"";
-}
-
 std::string info_json(const ScopeOptions& o, bool replay) {
   std::string nodes = "[";
   for (std::size_t i = 0; i < o.nodes.size(); ++i)
     nodes += (i ? "," : "") + std::to_string(o.nodes[i]);
-  return "{\"source\":" + json_string(o.source) + ",\"replay\":" + (replay ? "true" : "false") +
-         ",\"nodes\":" + nodes + "]}";
+  return "{\"source\":" + tools::json_quoted(o.source) +
+         ",\"replay\":" + (replay ? "true" : "false") + ",\"nodes\":" + nodes + "]}";
 }
 
 }  // namespace

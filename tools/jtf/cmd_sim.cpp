@@ -1,5 +1,5 @@
 // `jtf sim <experiment>`: one of the chapter's experiments on the simulated joint, a JSON summary
-// on stdout; `jtf demo`: all of them with and without JTF, a table, CSVs and SVG plots.
+// on stdout; `jtf demo`: all of them with and without JTF, a table, CSVs, SVG plots and index.html.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +11,7 @@
 #include "closed_loop/rig_config.hpp"
 #include "sim/sensor_rigs.hpp"
 #include "tools/jtf/commands.hpp"
+#include "tools/jtf/demo_page.hpp"
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/csv.hpp"
 
@@ -64,30 +65,47 @@ RigConfig rig_with_q(RigConfig rig, const std::string& q) {
   return rig;
 }
 
-int run_demo(const RigConfig& rig, const std::string& out_dir) {
+int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file) {
+  if (!q_file.empty()) rig_with_q(rig, q_file);  // a bad --q is refused before anything is run
   std::filesystem::create_directories(out_dir);
+  std::vector<std::string> qs{"off", "one"};
+  if (!q_file.empty()) qs.push_back(q_file);
+  const auto q_label = [](const std::string& q) {
+    return q == "off" ? std::string("Q = 0 (JTF off)") : q == "one" ? "Q = 1" : "designed Q";
+  };
+  std::vector<DemoRun> runs, sensitivity;
   std::printf("%-12s %-5s %16s %19s %16s %14s\n", "experiment", "Q", "rms_error_rad",
               "rms_link_error_rad", "max_error_rad", "faults");
   for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
-    for (const std::string& q : {std::string("off"), std::string("one")}) {
+    for (const std::string& q : qs) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
-      const std::string stem = out_dir + "/" + name + "_q_" + q;
+      const std::string stem = out_dir + "/" + name + "_q_" + (q == q_file ? "designed" : q);
       write_csv(r, stem + ".csv");
       write_plot(r, stem + ".svg", name + ", Q = " + (q == "off" ? "0 (no JTF)" : "1"));
-      std::printf("%-12s %-5s %16.6f %19.6f %16.6f %14u\n", name.c_str(), q == "off" ? "0" : "1",
+      std::printf("%-12s %-5s %16.6f %19.6f %16.6f %14u\n", name.c_str(),
+                  q == "off"   ? "0"
+                  : q == "one" ? "1"
+                               : "Q",
                   r.rms_error_rad, r.rms_link_error_rad, r.max_error_rad,
                   static_cast<unsigned>(r.faults));
+      runs.push_back({q_label(q), r});
     }
   }
-  const ExperimentResult s0 = run_experiment("sensitivity", rig_with_q(rig, "off"), {});
-  const ExperimentResult s1 = run_experiment("sensitivity", rig_with_q(rig, "one"), {});
+  ExperimentOptions sensitivity_options;
+  sensitivity_options.freqs_rad_s = demo_sensitivity_freqs_rad_s();
+  for (const std::string& q : qs)
+    sensitivity.push_back(
+        {q_label(q), run_experiment("sensitivity", rig_with_q(rig, q), sensitivity_options)});
+  const ExperimentResult& s0 = sensitivity[0].result;
+  const ExperimentResult& s1 = sensitivity[1].result;
   std::printf("\nsensitivity |theta/tau_J| [rad/N·m]\n%10s %14s %14s %12s\n", "w [rad/s]", "Q = 0",
               "Q = 1", "ratio [dB]");
   for (std::size_t i = 0; i < s0.freq_rad_s.size(); ++i)
     std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
                 s1.magnitude_rad_per_Nm[i],
                 20.0 * std::log10(s1.magnitude_rad_per_Nm[i] / s0.magnitude_rad_per_Nm[i]));
-  std::printf("\nCSV and SVG files in %s/\n", out_dir.c_str());
+  write_demo_page(out_dir + "/index.html", rig, runs, sensitivity);
+  std::printf("\nCSV and SVG files and index.html (all runs overlaid) in %s/\n", out_dir.c_str());
   return 0;
 }
 
@@ -172,9 +190,11 @@ void add_sim_commands(CLI::App& app, Action& action) {
 
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
   demo->add_option("--config", o->config_path, "YAML rig configuration");
-  demo->add_option("--out", o->out_dir, "folder for the CSV and SVG files");
-  demo->callback(
-      [o, &action] { action = [o] { return run_demo(load_rig(o->config_path), o->out_dir); }; });
+  demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files");
+  demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})");
+  demo->callback([o, &action] {
+    action = [o] { return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice); };
+  });
 }
 
 }  // namespace jtf::tools
