@@ -173,8 +173,9 @@ def not_blank(png, box):
     return len(colours), coloured
 
 
-def play(args, browser, fast, timeout_s):
-    """Serves the log, opens the page, waits for the end; (counters, seconds, page text)."""
+def play(args, browser, fast, timeout_s, then=None):
+    """Serves the log, opens the page, waits for the end, calls then() while the server still
+    runs; (counters, seconds, page text)."""
     port = args.port or free_port()
     command = [args.jointctl, "scope", "--replay", args.log, "--port", str(port)]
     if fast:
@@ -196,6 +197,8 @@ def play(args, browser, fast, timeout_s):
             time.sleep(0.05)
         seconds = time.time() - start
         text = browser.js("return document.body.innerText")
+        if then:
+            then()
         return counters, seconds, text
     finally:
         server.terminate()
@@ -220,7 +223,23 @@ def check(args):
 
     browser = Browser()
     try:
-        counters, seconds, text = play(args, browser, fast=True, timeout_s=60)
+        def actions():
+            # The page's action form, through its own sendAction() into node 1's result field:
+            # a value out of the protocol table's range is refused by the server (nothing sent),
+            # and a replay refuses every command.
+            for value, want in (("20000", "20000 rad is outside POSITION_SETPOINT.theta_d's"),
+                                ("0.1", "a replay takes no commands")):
+                got = browser.js(
+                    "const el = document.querySelector('.controls .result');"
+                    f" sendAction(1, 'position', '', '{value}', el, el);"
+                    " return el.textContent")
+                end = time.time() + 5
+                while time.time() < end and (got == "..." or not got):
+                    time.sleep(0.05)
+                    got = browser.js("return document.querySelector('.controls .result').textContent")
+                expect(want in got, f"page action position {value}: '{got}'")
+
+        counters, seconds, text = play(args, browser, fast=True, timeout_s=60, then=actions)
         expect(counters is not None and counters["ended"], "the page saw the replay's end")
         counters = counters or {"received": {}, "drawn": {}}
         for node, e in sorted(expected.items()):

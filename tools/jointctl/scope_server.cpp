@@ -4,13 +4,16 @@
 
 #include <atomic>
 #include <csignal>
+#include <deque>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <thread>
 
 #include "tools/can/bus_client.hpp"
 #include "tools/jointctl/replay_bus.hpp"
+#include "tools/jointctl/scope_actions.hpp"
 #include "tools/jointctl/scope_stream.hpp"
 #include "tools/lib/json_text.hpp"
 
@@ -26,6 +29,22 @@ std::string info_json(const ScopeOptions& o, bool replay) {
     nodes += (i ? "," : "") + std::to_string(o.nodes[i]);
   return "{\"source\":" + tools::json_quoted(o.source) +
          ",\"replay\":" + (replay ? "true" : "false") + ",\"nodes\":" + nodes + "]}";
+}
+
+// The page's actions, handed from the HTTP threads to the bus loop that owns the client.
+struct ActionQueue {
+  struct Item {
+    ScopeAction action;
+    std::promise<ScopeActionResult> result;
+  };
+  std::mutex mutex;
+  std::deque<Item> items;
+};
+
+std::string result_json(const ScopeActionResult& r) {
+  return std::string("{\"ok\":") + (r.ok ? "true" : "false") +
+         ",\"sent\":" + (r.sent ? "true" : "false") +
+         ",\"message\":" + tools::json_quoted(r.message) + "}";
 }
 
 }  // namespace
@@ -46,6 +65,40 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
   const std::string info = info_json(options, replay != nullptr);
   server.Get("/info", [&](const httplib::Request&, httplib::Response& res) {
     res.set_content(info, "application/json");
+  });
+  const std::string params = scope_params_json();
+  server.Get("/params", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_content(params, "application/json");
+  });
+  ActionQueue actions;
+  server.Post("/action", [&](const httplib::Request& req, httplib::Response& res) {
+    ScopeAction a;
+    try {
+      a.node = std::stoi(req.get_param_value("node"));
+    } catch (const std::exception&) {
+      a.node = 0;
+    }
+    a.command = req.get_param_value("command");
+    a.name = req.get_param_value("name");
+    a.value = req.get_param_value("value");
+    ScopeActionResult r;
+    if (const std::optional<std::string> why = check_scope_action(a)) {
+      r.message = *why;  // refused here: nothing sent
+    } else if (replay != nullptr) {
+      r.message = "a replay takes no commands";
+    } else {
+      std::future<ScopeActionResult> done;
+      {
+        std::lock_guard lock(actions.mutex);
+        actions.items.push_back({a, {}});
+        done = actions.items.back().result.get_future();
+      }
+      if (done.wait_for(std::chrono::seconds(5)) == std::future_status::ready)
+        r = done.get();
+      else
+        r.message = "no answer from the bus loop within 5 s";
+    }
+    res.set_content(result_json(r), "application/json");
   });
   server.Get("/events", [&](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
@@ -82,6 +135,7 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
 
   BusClient client(bus);
   ScopeStream stream(options.nodes);
+  client.on_message([&stream](const Message& m) { stream.add(m); });  // also while answering
   using Clock = std::chrono::steady_clock;
   auto last_publish = Clock::now();
   bool ended = false;
@@ -92,11 +146,16 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
       continue;
     }
     int received = 0;
-    while (received < 4096) {
-      const std::optional<Message> m = client.poll();
-      if (!m) break;
-      stream.add(*m);
-      ++received;
+    while (received < 4096 && client.poll()) ++received;
+    for (;;) {  // the page's actions, one at a time (a parameter's answer takes up to 0.5 s)
+      ActionQueue::Item item;
+      {
+        std::lock_guard lock(actions.mutex);
+        if (actions.items.empty()) break;
+        item = std::move(actions.items.front());
+        actions.items.pop_front();
+      }
+      item.result.set_value(run_scope_action(client, item.action, Seconds(0.05), Seconds(0.5)));
     }
     const bool replay_done = replay && replay->finished() && !ended;
     if (replay_done || (stream.frames_in() != published_frames &&

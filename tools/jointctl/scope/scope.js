@@ -32,8 +32,9 @@ function plotWidth() { return Math.max(300, Math.floor((document.body.clientWidt
 function makeNode(id) {
   const section = document.createElement("div");
   section.className = "node";
-  section.innerHTML = `<h2>node ${id}</h2><div class="row"></div>`;
+  section.innerHTML = `<h2>node ${id}</h2><div class="controls"></div><div class="row"></div>`;
   document.getElementById("plots").appendChild(section);
+  controls(id, section.querySelector(".controls"));
   const statusEl = document.createElement("div");
   statusEl.className = "node-status";
   statusEl.textContent = `node ${id}: no state yet`;
@@ -61,6 +62,43 @@ function makeNode(id) {
   state.counters.drawn[id] = 0;
   state.nodes.set(id, node);
   return node;
+}
+
+// The node's actions (POST /action, tools/jointctl/scope_actions.hpp). The server checks each
+// against the protocol table and sends nothing out of range; what moves the joint asks first.
+function controls(id, el) {
+  el.innerHTML = `<button data-c="enable">Enable</button> <button data-c="disable">Disable</button>
+    <button data-c="clear">Clear faults</button> <button data-c="jtf" data-n="on">JTF on</button>
+    <button data-c="jtf" data-n="off">JTF off</button>
+    <label>theta_d <input class="position" size="7" value="0"> rad</label> <button data-c="position">Send</button>
+    <label>tau <input class="torque" size="7" value="0"> N·m</label> <button data-c="torque">Send</button>
+    <label>parameter <input class="param" list="params" size="16"></label>
+    <button data-c="get">Read</button> <input class="param-value" size="9"> <button data-c="set">Write</button>
+    <span class="result"></span>`;
+  const input = cls => el.querySelector(cls).value.trim();
+  const moves = { enable: "enable", position: "move to theta_d", torque: "apply the torque", jtf: "switch JTF", set: "write the parameter" };
+  el.querySelectorAll("button").forEach(b => b.addEventListener("click", () => {
+    const command = b.dataset.c;
+    const name = b.dataset.n || (command === "get" || command === "set" ? input(".param") : "");
+    const value = command === "position" ? input(".position") : command === "torque" ? input(".torque") :
+      command === "set" ? input(".param-value") : "";
+    if (moves[command] && !window.confirm(`node ${id}: ${moves[command]} (${command} ${name} ${value})?`)) return;
+    sendAction(id, command, name, value, el.querySelector(".result"), el.querySelector(".param-value"));
+  }));
+}
+
+async function sendAction(node, command, name, value, resultEl, paramValueEl) {
+  resultEl.textContent = "...";
+  let r;
+  try {
+    const res = await fetch("/action", { method: "POST", body: new URLSearchParams({ node, command, name, value }) });
+    r = await res.json();
+  } catch (e) {
+    r = { ok: false, message: `no answer from jointctl scope: ${e}` };
+  }
+  resultEl.textContent = r.message;
+  resultEl.className = "result " + (r.ok ? "ok" : "error");
+  if (r.ok && command === "get") paramValueEl.value = r.message.split(" = ").pop();
 }
 
 function columns(node, panel) { return [node.data.t].concat(panel.series.map(([key]) => node.data[key])); }
@@ -181,6 +219,18 @@ document.getElementById("pause").addEventListener("click", e => {
 document.getElementById("follow").addEventListener("click", follow);
 document.getElementById("csv").addEventListener("click", saveCsv);
 windowInput.addEventListener("change", () => { state.dirty = true; });
+
+fetch("/params").then(r => r.json()).then(params => {
+  const list = document.createElement("datalist");
+  list.id = "params";
+  for (const p of params) {
+    const o = document.createElement("option");
+    o.value = p.name;
+    o.label = `${p.unit}${p.writable ? `, ${p.min} .. ${p.max}` : ", read-only"}`;
+    list.appendChild(o);
+  }
+  document.body.appendChild(list);
+});
 
 const events = new EventSource("/events");
 const connection = document.getElementById("connection");
