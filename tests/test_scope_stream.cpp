@@ -140,6 +140,10 @@ TEST(ScopeStream, TellsModeAndFaultChangesByName) {
           "{\"node\":3,\"t\":0.03,\"mode\":\"disabled\",\"enabled\":false,\"jtf\":true,"
           "\"faults\":[\"overload\",\"watchdog\"]}");
   EXPECT_EQ(events.substr(0, want.size()), want);
+  // A page that connects now gets the last one.
+  EXPECT_EQ(s.status_snapshot(),
+            status("{\"node\":3,\"t\":0.03,\"mode\":\"disabled\",\"enabled\":"
+                   "false,\"jtf\":true,\"faults\":[\"overload\",\"watchdog\"]}"));
 }
 
 TEST(ScopeHub, EveryReaderGetsEveryEventAndALaggardIsToldWhatItLost) {

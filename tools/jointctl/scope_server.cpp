@@ -109,13 +109,13 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
     };
     auto reader = std::make_shared<Reader>();
     reader->cursor = replay ? hub.oldest() : hub.end();
+    const std::string greeting = sse_event("info", info) + (replay ? "" : hub.snapshot());
     hub.reader_joined();
     res.set_chunked_content_provider(
-        "text/event-stream", [&hub, reader, info](std::size_t, httplib::DataSink& sink) {
-          if (!reader->greeted) {
+        "text/event-stream", [&hub, reader, greeting](std::size_t, httplib::DataSink& sink) {
+          if (!reader->greeted) {  // the source, then (live) the nodes' states now
             reader->greeted = true;
-            const std::string hello = sse_event("info", info);
-            if (!sink.write(hello.data(), hello.size())) return false;
+            if (!sink.write(greeting.data(), greeting.size())) return false;
           }
           const std::string events = hub.wait(reader->cursor, std::chrono::milliseconds(500));
           if (hub.closed()) return false;
@@ -162,6 +162,7 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
                         Clock::now() - last_publish >= std::chrono::milliseconds(20))) {
       published_frames = stream.frames_in();
       std::vector<std::string> events = stream.take();
+      hub.set_snapshot(stream.status_snapshot());
       events.push_back(sse_event(replay_done ? "end" : "stats", stream.stats_json()));
       hub.publish(std::move(events));
       last_publish = Clock::now();

@@ -90,7 +90,8 @@ void ScopeStream::add(const Message& m) {
     first = false;
   }
   out << "]}";
-  status_events_.push_back(sse_event("status", out.str()));
+  node.last_status_event = sse_event("status", out.str());
+  status_events_.push_back(node.last_status_event);
 }
 
 std::string ScopeStream::stats_json() const {
@@ -104,6 +105,12 @@ std::string ScopeStream::stats_json() const {
   }
   out << "}}";
   return out.str();
+}
+
+std::string ScopeStream::status_snapshot() const {
+  std::string out;
+  for (const Node& n : node_) out += n.last_status_event;
+  return out;
 }
 
 std::vector<std::string> ScopeStream::take() {
@@ -178,6 +185,16 @@ void ScopeHub::close() {
     closed_ = true;
   }
   changed_.notify_all();
+}
+
+void ScopeHub::set_snapshot(std::string snapshot) {
+  std::lock_guard lock(mutex_);
+  snapshot_ = std::move(snapshot);
+}
+
+std::string ScopeHub::snapshot() const {
+  std::lock_guard lock(mutex_);
+  return snapshot_;
 }
 
 bool ScopeHub::closed() const {

@@ -39,6 +39,8 @@ class ScopeStream {
   // node with records, then stats.
   std::vector<std::string> take();
   std::string stats_json() const;
+  // Each node's last status event (its state now), for a page that connects later.
+  std::string status_snapshot() const;
 
   std::uint64_t frames_in() const { return frames_in_; }
 
@@ -56,6 +58,7 @@ class ScopeStream {
     Setpoints setpoints;
     bool has_state = false;
     State last;
+    std::string last_status_event;
     std::uint64_t records = 0;
   };
   bool wanted(std::uint8_t node) const;
@@ -83,6 +86,9 @@ class ScopeHub {
   std::uint64_t end() const;     // ... of the next event to be published
   void close();
   bool closed() const;
+  // What a reader that starts now needs first (the nodes' states), set by the publisher.
+  void set_snapshot(std::string snapshot);
+  std::string snapshot() const;
   void reader_joined();
   int readers() const;
   std::uint64_t lost() const;
@@ -91,6 +97,7 @@ class ScopeHub {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::string> events_;
+  std::string snapshot_;
   std::uint64_t first_ = 0;  // sequence number of events_.front()
   std::size_t bytes_ = 0;
   std::uint64_t lost_ = 0;
