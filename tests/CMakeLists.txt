@@ -5,7 +5,7 @@ include(GoogleTest)
 #   jtf_test(<name> LABEL unit|simulation LINK <libraries>...)
 # Labels: unit (one module, fast: `ctest -L unit` is the quick loop), simulation (the servo
 # core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz, realtime
-# (the loop runner against cyclictest).
+# (the loop runner against cyclictest), browser (jointctl scope in chromium headless).
 function(jtf_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "LINK")
   if(NOT arg_LABEL MATCHES "^(unit|simulation)$")
@@ -78,7 +78,7 @@ set_tests_properties(layers_include_directions layers_checker_rejects_upward_inc
 # native, hence the lock. The guest gets 540 s (tools/vcan-vm.sh defaults to 300: autotune took
 # 257-287 s on a loaded machine), inside ctest's 600.
 foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune
-               socketcan_contract)
+               socketcan_contract socketcan_scope)
   add_test(NAME ${script}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600
@@ -111,3 +111,20 @@ jtf_test(test_fault_matrix LABEL simulation LINK jtf_closed_loop jtf_can jtf_hal
 jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
+jtf_test(test_scope_stream LABEL unit LINK jtf_scope)
+jtf_test(test_scope_actions LABEL unit LINK jtf_scope jtf_hal_loopback)
+jtf_test(test_json_text LABEL unit LINK jtf_tools_lib)
+
+# jointctl scope and out/index.html in a real browser (label browser): chromium headless via chromedriver
+# against a replay of tests/data/scope_replay.log (written by make_scope_log).
+add_executable(make_scope_log make_scope_log.cpp)
+target_link_libraries(make_scope_log PRIVATE jtf_can_sim CLI11::CLI11 jtf_host_flags)
+add_test(NAME browser_scope
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_scope.py --jointctl $<TARGET_FILE:jointctl>
+          --log ${CMAKE_CURRENT_SOURCE_DIR}/data/scope_replay.log --nodes 1,2
+          --screenshot ${CMAKE_BINARY_DIR}/scope.png)
+set_tests_properties(browser_scope PROPERTIES LABELS browser TIMEOUT 300)
+add_test(NAME browser_demo
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_demo.py --jtf $<TARGET_FILE:jtf>
+          --out ${CMAKE_CURRENT_BINARY_DIR}/browser_demo_out --screenshot ${CMAKE_BINARY_DIR}/demo.png)
+set_tests_properties(browser_demo PROPERTIES LABELS browser TIMEOUT 300)
