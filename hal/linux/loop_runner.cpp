@@ -1,8 +1,10 @@
 #include "hal/linux/loop_runner.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -36,10 +38,21 @@ bool LoopRunner::start(const LoopOptions& o, std::string& error) {
       error += std::string("SCHED_FIFO: ") + std::strerror(errno) + "; ";
       ok = false;
     }
+    // PM QoS: a 0 us latency request, in force while the file stays open.
+    const std::int32_t zero_us = 0;
+    if (dma_latency_fd_ < 0) dma_latency_fd_ = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    if (dma_latency_fd_ < 0 || write(dma_latency_fd_, &zero_us, sizeof zero_us) != sizeof zero_us) {
+      error += std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) + "; ";
+      ok = false;
+    }
   }
   period_ns_ = static_cast<std::uint64_t>(std::llround(1e9 / o.rate_Hz));
   next_ns_ = monotonic_ns() + period_ns_;
   return ok;
+}
+
+LoopRunner::~LoopRunner() {
+  if (dma_latency_fd_ >= 0) close(dma_latency_fd_);
 }
 
 std::uint64_t LoopRunner::wait_next() {

@@ -19,6 +19,8 @@ struct LoopOptions {
   bool realtime = false;  // SCHED_FIFO at `priority` (needs CAP_SYS_NICE)
   int priority = 80;
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
+  // With `realtime`: hold /dev/cpu_dma_latency at 0 us while the loop runs (the kernel's PM QoS:
+  // no deep C-state whose exit would delay the wake-ups; cyclictest does the same).
 };
 
 // Wake-up latency: how late each wake-up came after its deadline.
@@ -31,6 +33,10 @@ struct LatencyStats {
 
 class LoopRunner {
  public:
+  LoopRunner() = default;
+  LoopRunner(const LoopRunner&) = delete;
+  LoopRunner& operator=(const LoopRunner&) = delete;
+  ~LoopRunner();  // releases /dev/cpu_dma_latency
   // Applies the options (false + `error` if SCHED_FIFO or mlockall was refused: the loop still
   // runs, without them) and sets the first deadline one period from now.
   bool start(const LoopOptions& options, std::string& error);
@@ -46,6 +52,7 @@ class LoopRunner {
   std::array<std::uint32_t, kBins> histogram_{};
   std::uint64_t min_ns_ = UINT64_MAX, max_ns_ = 0;
   double sum_ns_ = 0;
+  int dma_latency_fd_ = -1;
 };
 
 std::string format_latency(const LatencyStats& s);  // one JSON object
