@@ -26,5 +26,9 @@ target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_ha
                       PRIVATE jtf_host_flags)
 
 # The simulated arm closed around the arm controllers (issue 11): its YAML, the run.
-add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp arm_run.cpp)
+add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp arm_loop.cpp arm_run.cpp)
 target_link_libraries(jtf_closed_loop_arm PUBLIC jtf_sim_arm jtf_arm_control jtf_yaml PRIVATE jtf_host_flags)
+# n joint firmwares (servo + robot-bus node) on one simulated arm: jointd --arm.
+add_library(jtf_closed_loop_arm_joints STATIC arm_joints.cpp)
+target_link_libraries(jtf_closed_loop_arm_joints PUBLIC jtf_can jtf_firmware jtf_hal_sim_arm jtf_closed_loop_arm
+                      PRIVATE jtf_host_flags)

@@ -6,6 +6,7 @@
 //   rad/s.
 // What jtf sim arm prints (tools/jtf/cmd_sim_arm.cpp).
 #pragma once
+#include <Eigen/Dense>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -16,6 +17,10 @@
 #include "arm_control/jtf_inverse_dynamics.hpp"
 #include "arm_control/pd_control.hpp"
 #include "sim/arm/arm_config.hpp"
+
+namespace jtf::sim {
+class Arm;
+}
 
 namespace jtf::closed_loop {
 
@@ -73,6 +78,19 @@ struct ArmRunResult {
 // The rotor half-model of an arm description: what the controllers are told (twists, gear
 // ratios, rotor inertias, friction).
 arm_control::RotorModel rotor_model_of(const sim::ArmConfig& arm);
+
+// The arm with its sensors' true gains and offsets drawn as run_arm draws them: each gain
+// nominal (1 + gain_error u), each offset offset_error_Nm u N·m equivalent, u uniform in
+// [-1, 1] from `seed` (two draws per joint, gain first).
+sim::ArmConfig with_sensor_errors(const sim::ArmConfig& arm, double gain_error,
+                                  double offset_error_Nm, std::uint64_t seed);
+
+// The link angles q at which the arm rests with its rotors at theta (the sensors holding the
+// links' weight): q = theta - g(q) / k_z.
+Eigen::VectorXd rest_links_for(const sim::Arm& arm, const Eigen::VectorXd& theta_rad);
+
+// Throws jtf::InputError for bad options, naming the option ("--gain-error: must be in [0, 0.9]").
+void check_arm_run_options(const ArmRunOptions& options);
 
 // Throws jtf::InputError for a bad arm or bad options (naming the option).
 ArmRunResult run_arm(const sim::ArmConfig& arm, const ArmRunOptions& options);

@@ -41,8 +41,12 @@ std::int32_t Bridge::sample_counts(const Wrench& f, Rng& rng) const {
 
 std::int32_t Bridge::sample_counts(const Wrench& f, double standard_normal) const {
   const double v = output_V(f) + config_.noise_rms_V * standard_normal;
-  const double counts = std::nearbyint(v / config_.adc_full_scale_V * half_scale_);
-  return static_cast<std::int32_t>(std::clamp(counts, -half_scale_, half_scale_ - 1.0));
+  return adc_counts(v, config_.adc_full_scale_V, half_scale_);
+}
+
+std::int32_t adc_counts(double v_V, double full_scale_V, double half_scale) {
+  const double counts = std::nearbyint(v_V / full_scale_V * half_scale);
+  return static_cast<std::int32_t>(std::clamp(counts, -half_scale, half_scale - 1.0));
 }
 
 }  // namespace jtf::sim

@@ -13,6 +13,11 @@ namespace jtf::sim {
 
 using Wrench = Eigen::Matrix<double, 6, 1>;  // f = [fx fy fz mx my mz] on the sensor
 
+// One bipolar ADC conversion of the voltage v (no noise added): v / full_scale_V of half_scale
+// (2^(adc_bits - 1)) counts, rounded to the nearest, clipped to the rails [-half_scale,
+// half_scale - 1]. Bridge::sample_counts and the arm's devices (hal/sim/arm_hal.hpp) convert so.
+std::int32_t adc_counts(double v_V, double full_scale_V, double half_scale);
+
 class Bridge {
  public:
   explicit Bridge(const SensorConfig& config);

@@ -25,6 +25,7 @@ add_subdirectory(sensor)
 add_subdirectory(ident)
 add_subdirectory(design_q)
 add_subdirectory(autotune)
+add_subdirectory(arm)
 
 add_executable(jtf_bench bench/bench_main.cpp)
 target_link_libraries(jtf_bench PRIVATE jtf_closed_loop benchmark::benchmark)

@@ -4,13 +4,21 @@
 //   jointd --can vcan0|none --node 1 [--drive sim|canopen:vcan1] [--config FILE] [--seconds T]
 //          [--realtime] [--lock-memory] [--overrun-fault] [--measure-jitter SECONDS]
 //          [--save-path FILE]
+// With --arm FILE|default (an arm YAML as `jtf sim arm --config` takes; default: the 3-joint
+// arm) it runs instead one firmware per joint of that simulated arm (closed_loop/arm_joints),
+// nodes 1..n on the one --can interface, all coupled through the arm's links; --config's servo
+// section then configures every joint.
 #include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "closed_loop/arm_joints.hpp"
+#include "closed_loop/arm_yaml.hpp"
 #include "closed_loop/linux/drive.hpp"
 #include "closed_loop/rig_config.hpp"
 #include "closed_loop/saved_config.hpp"
@@ -42,11 +50,98 @@ jtf::can::SaveOutcome save_config(void* context, const jtf::Servo& servo,
   return error.empty() ? jtf::can::SaveOutcome::kSaved : jtf::can::SaveOutcome::kFailed;
 }
 
+// Kernel filters: standard data frames for this node and for the broadcast node 0.
+constexpr std::uint32_t kNodeMask = 0x3Fu | 0x80000000u | 0x40000000u;
+
+jtf::hal::linux_loop::LoopRunner& start_loop(jtf::hal::linux_loop::LoopRunner& loop, double rate_Hz,
+                                             bool realtime, bool lock_memory) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  jtf::hal::linux_loop::LoopOptions options;
+  options.rate_Hz = rate_Hz;
+  options.realtime = realtime;
+  options.lock_memory = lock_memory;
+  std::string loop_warning;
+  if (!loop.start(options, loop_warning)) std::cerr << "warning: " << loop_warning << "\n";
+  return loop;
+}
+
+struct ArmOptions {
+  std::string arm_spec, interface, config_path;
+  double seconds = 0.0;
+  bool realtime = false, lock_memory = false, overrun_fault = false;
+};
+
+// --arm: nodes 1..n, one per joint of one simulated arm, each on its own socket of the one
+// interface (filtered to its id and the broadcast), or all on one in-process bus (--can none).
+// --config's servo section configures every joint's servo (its plant section is not used: the
+// arm file describes the joints).
+// SAVE_CONFIG answers "save failed": an arm's nodes have no file of their own.
+int run_arm(const ArmOptions& o) {
+  std::unique_ptr<jtf::closed_loop::ArmJoints> arm;
+  try {
+    const jtf::sim::ArmConfig config = o.arm_spec == "default"
+                                           ? jtf::sim::ArmConfig{}
+                                           : jtf::closed_loop::load_arm_config(o.arm_spec, {});
+    jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
+    if (!o.config_path.empty()) rig = jtf::closed_loop::load_rig_config(o.config_path, rig);
+    arm = std::make_unique<jtf::closed_loop::ArmJoints>(config, rig.servo);
+  } catch (const std::exception& e) {
+    std::cerr << "error: --arm " << o.arm_spec << ": " << e.what() << "\n";
+    return 2;
+  }
+  const int n = arm->joints();
+  const bool has_bus = o.interface != "none";
+  std::vector<std::unique_ptr<jtf::hal::linux_can::SocketCan>> sockets;
+  jtf::hal::loopback::LoopbackBus no_bus;
+  std::vector<jtf::hal::CanBus*> buses;
+  for (int i = 0; i < n; ++i) {
+    if (!has_bus) {
+      buses.push_back(no_bus.attach());
+      continue;
+    }
+    const jtf::hal::linux_can::CanFilter filters[2] = {
+        {static_cast<std::uint32_t>(i + 1), kNodeMask}, {0u, kNodeMask}};
+    auto& socket = sockets.emplace_back(std::make_unique<jtf::hal::linux_can::SocketCan>());
+    std::string error;
+    if (!socket->open(o.interface, filters, 2, error)) {
+      std::cerr << "error: --can " << o.interface << ": " << error << "\n";
+      return 2;
+    }
+    buses.push_back(socket.get());
+  }
+
+  const double rate_Hz = static_cast<double>(arm->joint(0).servo.config.rate_Hz);
+  jtf::hal::linux_loop::LoopRunner loop;
+  start_loop(loop, rate_Hz, o.realtime, o.lock_memory);
+  std::cerr << "jointd: arm " << o.arm_spec << ", nodes 1.." << n << " on " << o.interface << ", "
+            << rate_Hz << " Hz" << std::endl;
+  const auto ticks_limit = static_cast<std::uint64_t>(o.seconds * rate_Hz);
+  std::uint64_t bus_off_wait = 0;
+  while (!g_stop && (ticks_limit == 0 || loop.ticks() < ticks_limit)) {
+    const std::uint64_t missed = loop.wait_next();
+    if (o.overrun_fault && missed != 0)
+      for (int i = 0; i < n; ++i)
+        jtf::servo_report_faults(arm->joint(i).servo, jtf::bit(jtf::Fault::kOverrun));
+    if (has_bus && ++bus_off_wait % 1000 == 0)  // ~ once a second
+      for (auto& socket : sockets)
+        if (socket->bus_off()) socket->restart();
+    arm->tick(buses.data());
+  }
+  std::cerr << "jointd: stopped after " << loop.ticks() << " ticks, arm time " << arm->time_s()
+            << " s;";
+  for (int i = 0; i < n; ++i)
+    std::cerr << " node " << i + 1 << " frames accepted " << arm->joint(i).node.frames_accepted
+              << ", rejected " << arm->joint(i).node.frames_rejected << ";";
+  std::cerr << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"jointd: the JTF joint firmware on Linux (SocketCAN)"};
-  std::string interface = "vcan0", drive_spec = "sim", config_path, save_path;
+  std::string interface = "vcan0", drive_spec = "sim", config_path, save_path, arm_spec;
   int node_id = 1;
   double seconds = 0.0, jitter_seconds = 0.0;
   bool realtime = false, lock_memory = false, overrun_fault = false;
@@ -65,6 +160,11 @@ int main(int argc, char** argv) {
   app.add_option("--measure-jitter", jitter_seconds,
                  "run this long, then print wake-up latency percentiles (cf. cyclictest)");
   app.add_option("--save-path", save_path, "where SAVE_CONFIG writes (default jointd-NODE.yaml)");
+  auto* arm_option = app.add_option(
+      "--arm", arm_spec,
+      "arm YAML (as jtf sim arm --config) or default: one node per joint, ids 1..n, on one "
+      "simulated arm");
+  for (const char* single : {"--node", "--drive", "--save-path"}) arm_option->excludes(single);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,6 +180,14 @@ int main(int argc, char** argv) {
     }
   }
   if (jitter_seconds > 0.0) seconds = jitter_seconds;
+  if (!arm_spec.empty()) {
+    if (jitter_seconds > 0.0) {
+      std::cerr << "error: --measure-jitter: not with --arm\n";
+      return 2;
+    }
+    return run_arm(
+        {arm_spec, interface, config_path, seconds, realtime, lock_memory, overrun_fault});
+  }
 
   jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
   std::unique_ptr<jtf::closed_loop::SimJoint> joint;
@@ -105,10 +213,8 @@ int main(int argc, char** argv) {
   jtf::hal::loopback::LoopbackBus no_bus;
   jtf::hal::CanBus* robot_bus = &bus;
   const bool has_bus = interface != "none";
-  // Kernel filters: standard data frames for this node and for the broadcast node 0.
-  const std::uint32_t mask = 0x3Fu | 0x80000000u | 0x40000000u;
-  const jtf::hal::linux_can::CanFilter filters[2] = {{static_cast<std::uint32_t>(node_id), mask},
-                                                     {0u, mask}};
+  const jtf::hal::linux_can::CanFilter filters[2] = {
+      {static_cast<std::uint32_t>(node_id), kNodeMask}, {0u, kNodeMask}};
   if (!has_bus) {
     robot_bus = no_bus.attach();
   } else if (!bus.open(interface, filters, 2, error)) {
@@ -123,19 +229,13 @@ int main(int argc, char** argv) {
   node.save_config = save_config;
   node.save_context = &save_target;
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   jtf::hal::linux_loop::LoopRunner loop;
-  jtf::hal::linux_loop::LoopOptions options;
-  options.rate_Hz = static_cast<double>(rig.servo.rate_Hz);
-  options.realtime = realtime;
-  options.lock_memory = lock_memory;
-  std::string loop_warning;
-  if (!loop.start(options, loop_warning)) std::cerr << "warning: " << loop_warning << "\n";
-  std::cerr << "jointd: node " << node_id << " on " << interface << ", " << options.rate_Hz
-            << " Hz, drive " << drive_spec << std::endl;
+  const double rate_Hz = static_cast<double>(rig.servo.rate_Hz);
+  start_loop(loop, rate_Hz, realtime, lock_memory);
+  std::cerr << "jointd: node " << node_id << " on " << interface << ", " << rate_Hz << " Hz, drive "
+            << drive_spec << std::endl;
 
-  const auto ticks_limit = static_cast<std::uint64_t>(seconds * options.rate_Hz);
+  const auto ticks_limit = static_cast<std::uint64_t>(seconds * rate_Hz);
   std::uint64_t bus_off_wait = 0;
   while (!g_stop && (ticks_limit == 0 || loop.ticks() < ticks_limit)) {
     const std::uint64_t missed = loop.wait_next();

@@ -27,7 +27,10 @@ std::string json_list(const std::vector<double>& v) {
   return out.str();
 }
 
-std::string to_json(const std::string& controller, double seconds, const ArmRunResult& r) {
+}  // namespace
+
+std::string arm_json(const std::string& controller, double seconds, const ArmRunResult& r,
+                     const std::string& extra_fields) {
   std::ostringstream out;
   out.precision(6);
   out << "{\"experiment\": \"arm\", \"controller\": \"" << controller
@@ -42,11 +45,10 @@ std::string to_json(const std::string& controller, double seconds, const ArmRunR
       << ", \"faults\": [";
   for (std::size_t i = 0; i < r.faults.size(); ++i)
     out << (i ? ", " : "") << "\"" << r.faults[i] << "\"";
-  out << "]}";
+  out << "]" << extra_fields << "}";
   return out.str();
 }
 
-// One column per joint and quantity: t, theta_d_i, theta_i, tau_M_i, alpha_hat_i.
 void write_arm_csv(const ArmRunResult& r, std::ostream& out) {
   const std::size_t n = r.rms_error_rad.size();
   std::vector<std::string> names{"t"};
@@ -87,7 +89,12 @@ void write_arm_svg(const ArmRunResult& r, std::ostream& out, const std::string& 
   write_svg_plot(out, title, t, {err, tau, alpha});
 }
 
-}  // namespace
+closed_loop::ArmControllerKind arm_controller_kind(const std::string& name) {
+  if (name == "pd") return ArmControllerKind::kPd;
+  if (name == "jtf") return ArmControllerKind::kJtf;
+  if (name == "adaptive") return ArmControllerKind::kAdaptive;
+  throw InputError("--controller: must be pd, jtf or adaptive, got '" + name + "'");
+}
 
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
   sim.add_option("--controller", o.controller, "arm: pd | jtf | adaptive");
@@ -108,14 +115,7 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
                 std::optional<std::uint64_t> seed, const std::string& csv_path,
                 const std::string& svg_path) {
   closed_loop::ArmRunOptions run;
-  if (o.controller == "pd")
-    run.controller = ArmControllerKind::kPd;
-  else if (o.controller == "jtf")
-    run.controller = ArmControllerKind::kJtf;
-  else if (o.controller == "adaptive")
-    run.controller = ArmControllerKind::kAdaptive;
-  else
-    throw InputError("--controller: must be pd, jtf or adaptive, got '" + o.controller + "'");
+  run.controller = arm_controller_kind(o.controller);
   if (!std::isfinite(seconds) || seconds < 0.0)
     throw InputError("--seconds: must be in [0.01, 3600] s");
   run.seconds = seconds == 0.0 ? 10.0 : seconds;
@@ -139,7 +139,7 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   if (!csv_path.empty()) csv.emplace("--csv", csv_path);
   if (!svg_path.empty()) svg.emplace("--svg", svg_path);
   const ArmRunResult r = closed_loop::run_arm(arm, run);  // validates before anything is written
-  const std::string json = to_json(o.controller, run.seconds, r);
+  const std::string json = arm_json(o.controller, run.seconds, r);
   if (csv) write_arm_csv(r, csv->stream());
   if (svg) write_arm_svg(r, svg->stream(), "arm, " + o.controller);
   if (csv) csv->commit();

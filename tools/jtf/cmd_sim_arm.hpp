@@ -6,8 +6,11 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
+
+#include "closed_loop/arm_run.hpp"
 
 namespace jtf::tools {
 
@@ -25,6 +28,18 @@ struct SimArmOptions {
 // Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
 // --alpha-hat0, --payload-step, --tip-force on `sim`.
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
+
+// The one JSON line of an arm run (jtf sim arm, jtf arm --can): controller, seconds,
+// rms_error_rad, final_error_rad, params, max_alpha_hat_ratio, max_tau_M_Nm, ticks, faults, then
+// `extra_fields` (", \"key\": value" pairs) if any.
+std::string arm_json(const std::string& controller, double seconds,
+                     const closed_loop::ArmRunResult& r, const std::string& extra_fields = "");
+// The trace: one CSV column per joint and quantity (t, theta_d_i, theta_i, tau_M_i, alpha_hat_i),
+// and its SVG plot (error, tau_M, alpha_hat).
+void write_arm_csv(const closed_loop::ArmRunResult& r, std::ostream& out);
+void write_arm_svg(const closed_loop::ArmRunResult& r, std::ostream& out, const std::string& title);
+// The controller named by --controller (pd | jtf | adaptive); InputError otherwise.
+closed_loop::ArmControllerKind arm_controller_kind(const std::string& name);
 
 // config_path "" (the default arm), seconds 0 (10 s), no seed (1); csv/svg "" for none.
 int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,

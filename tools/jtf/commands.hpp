@@ -17,5 +17,6 @@ void add_sensor_command(CLI::App& app, Action& action);  // sensor ...       (se
 void add_ident_command(CLI::App& app, Action& action);   // ident            (ident/cmd_ident.cpp)
 void add_design_q_command(CLI::App& app, Action& action);  // design-q (design_q/cmd_design_q.cpp)
 void add_autotune_command(CLI::App& app, Action& action);  // autotune (autotune/cmd_autotune.cpp)
+void add_arm_command(CLI::App& app, Action& action);       // arm --can      (arm/cmd_arm.cpp)
 
 }  // namespace jtf::tools

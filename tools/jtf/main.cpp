@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   jtf::tools::add_ident_command(app, action);
   jtf::tools::add_design_q_command(app, action);
   jtf::tools::add_autotune_command(app, action);
+  jtf::tools::add_arm_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

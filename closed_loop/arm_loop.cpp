@@ -1,0 +1,157 @@
+#include "closed_loop/arm_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "sim/arm/arm_config.hpp"
+
+namespace jtf::closed_loop {
+
+using arm_control::ArmMeasurement;
+using arm_control::ArmReference;
+using arm_control::Param;
+using arm_control::Params;
+using arm_control::Vec;
+
+ArmReference arm_reference(double t, int n, double A) {
+  ArmReference r{Vec(n), Vec(n), Vec(n)};
+  for (int i = 0; i < n; ++i) {
+    const double theta0 = i % 2 == 0 ? 0.3 : -0.6;
+    const double w1 = 1.0 + 0.37 * i, w2 = 2.7 * w1, A2 = A / 3.0;
+    r.theta_rad(i) = theta0 + A * (1.0 - std::cos(w1 * t)) + A2 * (1.0 - std::cos(w2 * t));
+    r.theta_dot_rad_s(i) = A * w1 * std::sin(w1 * t) + A2 * w2 * std::sin(w2 * t);
+    r.theta_ddot_rad_s2(i) = A * w1 * w1 * std::cos(w1 * t) + A2 * w2 * w2 * std::cos(w2 * t);
+  }
+  return r;
+}
+
+arm_control::SensorCalibration true_calibration(const sim::ArmConfig& arm) {
+  const int n = static_cast<int>(arm.joints.size());
+  arm_control::SensorCalibration cal{Vec(n), Vec(n)};
+  for (int i = 0; i < n; ++i) {
+    const sim::ArmJointConfig& j = arm.joints[static_cast<std::size_t>(i)];
+    cal.alpha(i) = sim::kNominalSensorGain_V_per_Nm / j.sensor_gain;
+    cal.beta_Nm(i) = 0.0 - j.sensor_offset_V / j.sensor_gain;  // 0, not -0, for no offset
+  }
+  return cal;
+}
+
+namespace {
+
+// The estimates the adaptation starts from: the model's rotor parameters with the nominal
+// sensor calibration, alpha_hat at options.alpha_hat0 (NaN: 1 / (1 + gain_error)).
+Params initial_estimates(const arm_control::RotorModel& model, const ArmRunOptions& o) {
+  const int n = model.joints();
+  Params rho = arm_control::rotor_parameters(model, Vec::Ones(n), Vec::Zero(n));
+  const double alpha_hat0 = std::isnan(o.alpha_hat0) ? 1.0 / (1.0 + o.gain_error) : o.alpha_hat0;
+  for (int i = 0; i < n; ++i) rho(param_index(i, Param::kAlpha)) = alpha_hat0;
+  return rho;
+}
+
+}  // namespace
+
+ArmControlLoop::ArmControlLoop(const sim::ArmConfig& arm, const ArmRunOptions& o,
+                               std::int64_t periods)
+    : options_(o),
+      n_(static_cast<int>(arm.joints.size())),
+      dt_(1.0 / o.control_rate_Hz),
+      final_from_(periods - periods / 10),
+      model_(rotor_model_of(arm)),
+      nominal_{Vec::Ones(n_), Vec::Zero(n_)},
+      rho_hat0_(initial_estimates(model_, o)),
+      adaptive_(model_, o.adaptive, rho_hat0_),
+      sum_sq_(static_cast<std::size_t>(n_), 0.0),
+      final_sq_(static_cast<std::size_t>(n_), 0.0) {
+  const arm_control::SensorCalibration truth = true_calibration(arm);
+  rho_true_ = arm_control::rotor_parameters(model_, truth.alpha, truth.beta_Nm);
+  gamma_ = adaptive_.gamma();
+}
+
+bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
+  const ArmRunOptions& o = options_;
+  const double t = static_cast<double>(k) * dt_;
+  const double dt = static_cast<double>(k - last_k_) * dt_;
+  last_k_ = k;
+  const ArmReference r = arm_reference(t, n_, o.amplitude_rad);
+  if (!y.theta_rad.allFinite() || !y.theta_dot_rad_s.allFinite() || !y.tau_S_Nm.allFinite()) {
+    result_.faults.push_back("not_finite");
+    return false;
+  }
+  if (o.record_storage && o.controller == ArmControllerKind::kAdaptive) {
+    // eq. 19 with the true M_R = T^T J T and rho~ = rho_hat - rho
+    const arm_control::RotorTerms tt =
+        arm_control::rotor_terms(model_, y.theta_rad, y.theta_dot_rad_s);
+    const Vec s = y.theta_dot_rad_s - r.theta_dot_rad_s +
+                  o.adaptive.Lambda_per_s * (y.theta_rad - r.theta_rad);
+    const Vec Ts = tt.T * s;
+    const Params rho_err = adaptive_.rho_hat() - rho_true_;
+    result_.storage_J.push_back(0.5 * Ts.dot(tt.J.cwiseProduct(Ts)) +
+                                0.5 * rho_err.dot(rho_err.cwiseQuotient(gamma_)));
+  }
+  switch (o.controller) {
+    case ArmControllerKind::kPd: tau_M = arm_control::pd_control(o.pd, y, r); break;
+    case ArmControllerKind::kJtf:
+      tau_M = arm_control::jtf_inverse_dynamics(model_, nominal_, o.jtf, y, r);
+      break;
+    case ArmControllerKind::kAdaptive: tau_M = adaptive_.step(y, r, dt); break;
+  }
+  if (!tau_M.allFinite()) {
+    result_.faults.push_back("not_finite");
+    return false;
+  }
+  for (int i = 0; i < n_; ++i) {
+    result_.max_tau_M_Nm = std::max(result_.max_tau_M_Nm, std::abs(tau_M(i)));
+    if (std::abs(tau_M(i)) > o.torque_limit_Nm) saturated_ = true;
+    tau_M(i) = std::clamp(tau_M(i), -o.torque_limit_Nm, o.torque_limit_Nm);
+  }
+  if (o.controller == ArmControllerKind::kAdaptive)
+    for (int i = 0; i < n_; ++i)
+      result_.max_alpha_hat_ratio = std::max(
+          result_.max_alpha_hat_ratio,
+          std::abs(adaptive_.rho_hat()(param_index(i, Param::kAlpha))) / o.adaptive.alpha_bar);
+  const bool final_period = k >= final_from_;
+  if (final_period) ++final_steps_;
+  for (int i = 0; i < n_; ++i) {
+    const double e = r.theta_rad(i) - y.theta_rad(i);
+    sum_sq_[static_cast<std::size_t>(i)] += e * e;
+    if (final_period) final_sq_[static_cast<std::size_t>(i)] += e * e;
+  }
+  if (o.trace_every > 0 && result_.ticks % o.trace_every == 0) {
+    ArmTraceRow row;
+    row.t_s = t;
+    for (int i = 0; i < n_; ++i) {
+      row.theta_d_rad.push_back(r.theta_rad(i));
+      row.theta_rad.push_back(y.theta_rad(i));
+      row.tau_M_Nm.push_back(tau_M(i));
+      row.alpha_hat.push_back(o.controller == ArmControllerKind::kAdaptive
+                                  ? adaptive_.rho_hat()(param_index(i, Param::kAlpha))
+                                  : 1.0);
+    }
+    result_.trace.push_back(std::move(row));
+  }
+  ++result_.ticks;
+  return true;
+}
+
+ArmRunResult ArmControlLoop::finish() const {
+  ArmRunResult res = result_;
+  if (saturated_) res.faults.push_back("torque_limit");
+  const double steps = static_cast<double>(std::max<std::int64_t>(1, res.ticks));
+  const double final_steps = static_cast<double>(std::max<std::int64_t>(1, final_steps_));
+  for (int i = 0; i < n_; ++i) {
+    res.rms_error_rad.push_back(std::sqrt(sum_sq_[static_cast<std::size_t>(i)] / steps));
+    res.final_error_rad.push_back(std::sqrt(final_sq_[static_cast<std::size_t>(i)] / final_steps));
+  }
+  const Params& rho_used =
+      options_.controller == ArmControllerKind::kAdaptive ? adaptive_.rho_hat() : rho_hat0_;
+  for (int i = 0; i < n_; ++i)
+    for (int p = 0; p < arm_control::kParamsPerJoint; ++p) {
+      const auto param = static_cast<Param>(p);
+      res.params.push_back({i, arm_control::param_name(param), rho_used(param_index(i, param)),
+                            rho_true_(param_index(i, param))});
+    }
+  return res;
+}
+
+}  // namespace jtf::closed_loop

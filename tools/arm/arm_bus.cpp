@@ -1,0 +1,201 @@
+#include "tools/arm/arm_bus.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "closed_loop/arm_loop.hpp"
+#include "common/input_error.hpp"
+#include "firmware/can/bus_load.hpp"
+#include "firmware/faults.hpp"
+
+namespace jtf::tools {
+namespace {
+
+using can::BusClient;
+using can::Param;
+using can::Seconds;
+using closed_loop::ArmControllerKind;
+using Clock = std::chrono::steady_clock;
+
+// A node's latest telemetry set and how many it has sent since the run began.
+struct NodeTelemetry {
+  can::TelemetryRecord latest;
+  std::int64_t sets = 0;
+  std::int64_t used = 0;  // sets when the controller last took this node's
+};
+
+std::string node_text(int node) { return "node " + std::to_string(node); }
+
+std::string fault_text(std::uint16_t fault_bits) {
+  std::string text;
+  for (const FaultName& f : kFaultNames)
+    if (f.fault != Fault::kNone && (fault_bits & static_cast<std::uint16_t>(f.fault)) != 0)
+      text += (text.empty() ? "" : ",") + std::string(f.name);
+  return text;
+}
+
+float write_checked(BusClient& client, std::uint8_t node, Param param, float value,
+                    Seconds timeout) {
+  const can::ParamReply reply = client.write_param(node, param, value, timeout);
+  if (!reply.ok()) throw InputError(can::describe(reply));
+  return reply.value;
+}
+
+}  // namespace
+
+ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, double bitrate_bps) {
+  ArmBusLoad l;
+  l.frames_per_period = 4 * joints;
+  l.bits_per_period =
+      joints * (3 * can::can_frame_worst_bits(8) +
+                can::can_frame_worst_bits(can::frame_spec(can::Function::kTorqueSetpoint).length));
+  const can::BusLoad b = can::bus_load(l.bits_per_period, control_rate_Hz, bitrate_bps);
+  l.load_at_rate = b.load;
+  l.max_control_rate_Hz = b.max_rate_Hz;
+  return l;
+}
+
+ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
+                              const ArmBusOptions& o) {
+  sim::validate(arm);
+  closed_loop::ArmRunOptions run = o.run;
+  closed_loop::check_arm_run_options(run);
+  if (!(o.watchdog_timeout_s >= 0.002 && o.watchdog_timeout_s <= 10.0))
+    throw InputError("--watchdog: must be in [0.002, 10] s");
+  if (!(run.control_rate_Hz <= 1000.0))
+    throw InputError("--rate: at most 1000 Hz (the nodes' highest telemetry rate)");
+  const int n = static_cast<int>(arm.joints.size());
+  const Seconds reply_timeout{o.reply_timeout_s};
+
+  // Every node: the same servo rate, telemetry every round(servo / rate) ticks (the control
+  // period), the watchdog, JTF as the controller needs, torque mode.
+  double servo_rate_Hz = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto node = static_cast<std::uint8_t>(i + 1);
+    const can::ParamReply rate = client.read_param(node, Param::kServoRate, reply_timeout);
+    if (!rate.ok()) throw InputError(can::describe(rate));
+    if (i > 0 && static_cast<double>(rate.value) != servo_rate_Hz)
+      throw InputError(node_text(node) + ": servo.rate_Hz " + std::to_string(rate.value) +
+                       " differs from node 1's " + std::to_string(servo_rate_Hz));
+    servo_rate_Hz = static_cast<double>(rate.value);
+  }
+  const double ticks_per_period = std::round(servo_rate_Hz / run.control_rate_Hz);
+  if (!(ticks_per_period >= 1.0))
+    throw InputError("--rate: above the nodes' servo rate " + std::to_string(servo_rate_Hz) +
+                     " Hz");
+  run.control_rate_Hz = servo_rate_Hz / ticks_per_period;  // what the nodes will send at
+  const bool firmware_jtf = run.controller == ArmControllerKind::kJtf;
+  for (int i = 0; i < n; ++i) {
+    const auto node = static_cast<std::uint8_t>(i + 1);
+    write_checked(client, node, Param::kTelemetryRate, static_cast<float>(run.control_rate_Hz),
+                  reply_timeout);
+    write_checked(client, node, Param::kWatchdogTimeout, static_cast<float>(o.watchdog_timeout_s),
+                  reply_timeout);
+    client.jtf(node, firmware_jtf);
+    client.set_mode(node, can::ModeCommand::kSelectTorque);
+  }
+
+  const auto periods = static_cast<std::int64_t>(std::llround(run.seconds * run.control_rate_Hz));
+  closed_loop::ArmControlLoop loop(arm, run, periods);
+  std::vector<NodeTelemetry> telemetry(static_cast<std::size_t>(n));
+  can::TelemetryAssembler assembler;
+  std::vector<std::string> node_faults;
+  // A rejection of any of the run's frames (ERROR from a node) stops it.
+  const auto take = [&](const can::Message& m) {
+    if (const auto* e = std::get_if<can::ErrorReport>(&m.payload)) {
+      if (m.node >= 1 && m.node <= n) {
+        const can::FrameSpec* f = can::find_frame(e->function);
+        node_faults.push_back(node_text(m.node) + " rejected " + (f ? f->name : "a frame") + ": " +
+                              can::to_string(e->reason));
+      }
+      return;
+    }
+    if (std::optional<can::TelemetryRecord> rec = assembler.add(m)) {
+      if (rec->node < 1 || rec->node > n) return;
+      NodeTelemetry& t = telemetry[static_cast<std::size_t>(rec->node - 1)];
+      t.latest = *rec;
+      ++t.sets;
+    }
+  };
+
+  // Every frame the client receives, by any of its calls, updates the nodes' telemetry (until
+  // this function returns or throws).
+  struct ListenerGuard {
+    BusClient& client;
+    ~ListenerGuard() { client.on_message({}); }
+  } guard{client};
+  client.on_message(take);
+  // Enabled: a node that refuses answers ERROR, and its telemetry shows it disabled; either
+  // stops the run at its first period.
+  for (int i = 0; i < n; ++i)
+    client.set_mode(static_cast<std::uint8_t>(i + 1), can::ModeCommand::kEnable);
+  // The periods count from here: each node's sets from now on.
+  client.flush();
+  for (NodeTelemetry& t : telemetry) t = NodeTelemetry{};
+
+  ArmBusResult result;
+  std::int64_t last_k = -1;
+  Clock::time_point last_step = Clock::now();
+  arm_control::Vec tau_M(n);
+  bool running = true;
+  while (running && last_k + 1 < periods) {
+    // Everything waiting, each node's latest set kept (by the listener).
+    bool any = false;
+    while (client.poll()) any = true;
+    std::int64_t k = std::numeric_limits<std::int64_t>::max();  // every node has a set for it
+    bool all_new = true;
+    for (const NodeTelemetry& t : telemetry) {
+      all_new = all_new && t.sets > t.used;
+      k = std::min(k, t.sets - 1);
+    }
+    if (!all_new || k <= last_k) {
+      if (Clock::now() - last_step > Seconds{o.telemetry_timeout_s}) {
+        result.run.faults.push_back("telemetry_lost");
+        break;
+      }
+      // Nothing came: the client's idle wait until a frame does (bounded).
+      if (!any) client.wait_for([](const can::Message&) { return true; }, Seconds{0.002});
+      continue;
+    }
+    arm_control::ArmMeasurement y{arm_control::Vec(n), arm_control::Vec(n), arm_control::Vec(n)};
+    for (int i = 0; i < n; ++i) {
+      const can::TelemetryRecord& rec = telemetry[static_cast<std::size_t>(i)].latest;
+      y.theta_rad(i) = rec.motion.theta_rad;
+      y.theta_dot_rad_s(i) = rec.motion.omega_rad_s;
+      y.tau_S_Nm(i) = rec.state.tau_sensor_V / sim::kNominalSensorGain_V_per_Nm;
+      if (rec.state.mode != Mode::kTorque || rec.state.fault_bits != 0) {
+        node_faults.push_back(node_text(i + 1) + ": " +
+                              (rec.state.fault_bits != 0 ? fault_text(rec.state.fault_bits)
+                                                         : std::string("disabled")));
+        running = false;
+      }
+    }
+    if (!running || !node_faults.empty()) break;
+    if (!loop.step(k, y, tau_M)) break;
+    result.skipped_periods += k - last_k - 1;
+    last_k = k;
+    last_step = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      const double u = firmware_jtf ? tau_M(i) - y.tau_S_Nm(i) : tau_M(i);
+      client.torque(static_cast<std::uint8_t>(i + 1), static_cast<float>(u));
+      telemetry[static_cast<std::size_t>(i)].used = telemetry[static_cast<std::size_t>(i)].sets;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    client.torque(static_cast<std::uint8_t>(i + 1), 0.0f);
+    client.set_mode(static_cast<std::uint8_t>(i + 1), can::ModeCommand::kDisable);
+  }
+  const std::vector<std::string> loop_faults = result.run.faults;
+  result.run = loop.finish();
+  result.run.faults.insert(result.run.faults.end(), loop_faults.begin(), loop_faults.end());
+  result.run.faults.insert(result.run.faults.end(), node_faults.begin(), node_faults.end());
+  result.bus = arm_bus_load(n, run.control_rate_Hz);
+  return result;
+}
+
+}  // namespace jtf::tools
