@@ -73,7 +73,8 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   const double t = static_cast<double>(k) * dt_;
   const double dt = static_cast<double>(k - last_k_) * dt_;
   last_k_ = k;
-  const ArmReference r = arm_reference(t, n_, o.amplitude_rad);
+  ArmReference r = arm_reference(t, n_, o.amplitude_rad);
+  if (start_offset_rad_.size() == n_) r.theta_rad += start_offset_rad_;
   if (!y.theta_rad.allFinite() || !y.theta_dot_rad_s.allFinite() || !y.tau_S_Nm.allFinite()) {
     result_.faults.push_back("not_finite");
     return false;
@@ -132,6 +133,10 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   }
   ++result_.ticks;
   return true;
+}
+
+void ArmControlLoop::start_from(const Vec& theta_rad) {
+  start_offset_rad_ = theta_rad - arm_reference(0.0, n_, options_.amplitude_rad).theta_rad;
 }
 
 ArmRunResult ArmControlLoop::finish() const {

@@ -35,6 +35,10 @@ class ArmControlLoop {
   // the run must stop.
   bool step(std::int64_t k, const arm_control::ArmMeasurement& y, arm_control::Vec& tau_M_Nm);
 
+  // The trajectory shifted to start at theta_rad (before the first step): a run that begins
+  // where the arm is, not where the trajectory does (an arm a previous run left elsewhere).
+  void start_from(const arm_control::Vec& theta_rad);
+
   // The figures of the steps so far; "torque_limit" among the faults if a torque was clipped.
   ArmRunResult finish() const;
 
@@ -50,6 +54,7 @@ class ArmControlLoop {
   arm_control::RotorModel model_;
   arm_control::SensorCalibration nominal_;
   arm_control::Params rho_hat0_, rho_true_, gamma_;
+  arm_control::Vec start_offset_rad_;  // empty: the trajectory as arm_reference gives it
   arm_control::AdaptiveJtf adaptive_;
   std::vector<double> sum_sq_, final_sq_;
   bool saturated_ = false;

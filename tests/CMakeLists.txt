@@ -79,7 +79,7 @@ set_tests_properties(layers_include_directions layers_checker_rejects_upward_inc
 # native, hence the lock. The guest gets 540 s (tools/vcan-vm.sh defaults to 300: autotune took
 # 257-287 s on a loaded machine), inside ctest's 600.
 foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_autotune
-               socketcan_contract socketcan_scope)
+               socketcan_contract socketcan_scope socketcan_arm)
   add_test(NAME ${script}
     COMMAND ${PROJECT_SOURCE_DIR}/tools/vcan-run.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh)
   set_tests_properties(${script} PROPERTIES LABELS socketcan RESOURCE_LOCK vcan TIMEOUT 600

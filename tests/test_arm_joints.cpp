@@ -160,3 +160,25 @@ TEST(ArmOverBus, AdaptiveJtfLearnsUncalibratedSensorsOverTheBus) {
 }
 
 }  // namespace
+
+namespace {
+
+// A second run on the same arm starts where the first left it (held by the brakes in between):
+// its trajectory is shifted to start there, so it tracks from its first period on.
+TEST(ArmOverBus, ASecondRunStartsWhereTheArmIs) {
+  ArmOnBus a{sim::ArmConfig{}};
+  const tools::ArmBusOptions o = bus_options(closed_loop::ArmControllerKind::kJtf, 2.0);
+  const tools::ArmBusResult first = tools::run_arm_over_bus(*a.client, sim::ArmConfig{}, o);
+  for (int k = 0; k < 100; ++k) a.arm.tick(a.node_ports.data());  // disabled, braked
+  EXPECT_TRUE(a.arm.brakes_on());
+  const Eigen::VectorXd left = a.arm.arm.theta_rad();
+  // 2 s into the trajectory: away from its start by more than 0.1 rad in some joint.
+  EXPECT_GT((left - closed_loop::arm_reference(0.0, 3, 0.5).theta_rad).cwiseAbs().maxCoeff(), 0.1);
+  const tools::ArmBusResult second = tools::run_arm_over_bus(*a.client, sim::ArmConfig{}, o);
+  print("jtf, first run", first);
+  print("jtf, second run", second);
+  ASSERT_TRUE(second.run.faults.empty()) << second.run.faults.front();
+  for (int i = 0; i < 3; ++i) EXPECT_LT(second.run.rms_error_rad[i], kBusDelayErrorBound_rad);
+}
+
+}  // namespace

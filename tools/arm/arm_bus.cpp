@@ -60,15 +60,19 @@ ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, double bitrate_bps) 
   return l;
 }
 
+void check_arm_bus_options(const ArmBusOptions& o) {
+  closed_loop::check_arm_run_options(o.run);
+  if (!(o.watchdog_timeout_s >= 0.002 && o.watchdog_timeout_s <= 10.0))
+    throw InputError("--watchdog: must be in [0.002, 10] s");
+  if (!(o.run.control_rate_Hz <= 1000.0))
+    throw InputError("--rate: at most 1000 Hz (the nodes' highest telemetry rate)");
+}
+
 ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
                               const ArmBusOptions& o) {
   sim::validate(arm);
+  check_arm_bus_options(o);
   closed_loop::ArmRunOptions run = o.run;
-  closed_loop::check_arm_run_options(run);
-  if (!(o.watchdog_timeout_s >= 0.002 && o.watchdog_timeout_s <= 10.0))
-    throw InputError("--watchdog: must be in [0.002, 10] s");
-  if (!(run.control_rate_Hz <= 1000.0))
-    throw InputError("--rate: at most 1000 Hz (the nodes' highest telemetry rate)");
   const int n = static_cast<int>(arm.joints.size());
   const Seconds reply_timeout{o.reply_timeout_s};
 
@@ -176,6 +180,7 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
       }
     }
     if (!running || !node_faults.empty()) break;
+    if (last_k < 0) loop.start_from(y.theta_rad);
     if (!loop.step(k, y, tau_M)) break;
     result.skipped_periods += k - last_k - 1;
     last_k = k;

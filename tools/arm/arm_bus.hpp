@@ -11,6 +11,8 @@
 // is a node's (k+1)-th telemetry set since the start, so the run keeps the arm's time however
 // fast the host or the bus is. A host that falls behind takes each node's latest set and
 // skips the periods between (the adaptation integrates over them; counted in skipped_periods).
+// The trajectory (closed_loop/arm_loop.hpp) is shifted to start where the arm is: jointd --arm
+// starts the arm at its start, a later run finds it where the previous one left it.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -47,6 +49,9 @@ struct ArmBusResult {
   std::int64_t skipped_periods = 0;  // periods the host took no step in (it was late)
   ArmBusLoad bus;
 };
+
+// Throws jtf::InputError for options run_arm_over_bus refuses (naming the option).
+void check_arm_bus_options(const ArmBusOptions& options);
 
 // Configures the nodes 1..n (n = the arm's joints; telemetry rate, watchdog, JTF, torque mode),
 // enables them, runs options.run.seconds, then sends zero torque and disables them. `arm` is

@@ -10,6 +10,7 @@
 
 #include "closed_loop/arm_yaml.hpp"
 #include "common/input_error.hpp"
+#include "firmware/can/bus_load.hpp"
 #include "hal/linux/socketcan.hpp"
 #include "tools/arm/arm_bus.hpp"
 #include "tools/jtf/cmd_sim_arm.hpp"
@@ -52,7 +53,7 @@ void add_arm_command(CLI::App& app, Action& action) {
       bus.run.adaptive.alpha_bar = o->alpha_bar;
       bus.run.alpha_hat0 = o->alpha_hat0;
       bus.run.adaptive.projection = !o->no_projection;
-      closed_loop::check_arm_run_options(bus.run);
+      check_arm_bus_options(bus);
       sim::ArmConfig arm;
       if (!o->config_path.empty()) arm = closed_loop::load_arm_config(o->config_path, arm);
       std::vector<std::uint8_t> nodes;
@@ -69,6 +70,12 @@ void add_arm_command(CLI::App& app, Action& action) {
       }
       can::BusClient client(*socket);
       const ArmBusResult r = run_arm_over_bus(client, arm, bus);
+      if (r.bus.load_at_rate > can::kMaxBusLoad)
+        std::cerr << "warning: " << r.bus.bits_per_period << " worst-case bits per period ("
+                  << r.bus.frames_per_period << " frames) are " << 100.0 * r.bus.load_at_rate
+                  << " % of a 1 Mbit/s bus at " << bus.run.control_rate_Hz
+                  << " Hz: a real bus carries this loop up to " << r.bus.max_control_rate_Hz
+                  << " Hz (vcan has no bit rate)\n";
       std::ostringstream extra;
       extra.precision(6);
       extra << ", \"interface\": \""
