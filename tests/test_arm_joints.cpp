@@ -8,9 +8,11 @@
 #include <memory>
 #include <vector>
 
+#include "arm_control/jtf_inverse_dynamics.hpp"
 #include "closed_loop/arm_joints.hpp"
 #include "closed_loop/arm_loop.hpp"
 #include "closed_loop/arm_run.hpp"
+#include "firmware/can/protocol.hpp"
 #include "hal/loopback/loopback_bus.hpp"
 #include "tools/arm/arm_bus.hpp"
 #include "tools/can/bus_client.hpp"
@@ -25,17 +27,38 @@ ServoConfig servo_1kHz() {
   return c;
 }
 
+// A node's port with jointd's kernel filter (tools/jointd/main.cpp): only the node's own frames
+// and the broadcast's reach it, as on a SocketCAN socket; the rest is dropped on receive.
+struct FilteredPort final : hal::CanBus {
+  hal::loopback::Endpoint* port = nullptr;
+  std::uint8_t node = 0;
+  hal::CanStatus send(const hal::CanFrame& frame) override { return port->send(frame); }
+  hal::CanStatus receive(hal::CanFrame& frame) override {
+    hal::CanStatus status;
+    while ((status = port->receive(frame)) == hal::CanStatus::kOk)  // bounded by the queue
+      if (!frame.extended && (can::node_of(frame.id) == node || can::node_of(frame.id) == 0)) break;
+    return status;
+  }
+  hal::CanErrorCounters error_counters() const override { return port->error_counters(); }
+};
+
 // The arm's nodes and the host's client on one in-process bus.
 struct ArmOnBus {
   closed_loop::ArmJoints arm;
   hal::loopback::LoopbackBus bus;
+  std::vector<FilteredPort> filtered = std::vector<FilteredPort>(sim::kMaxArmJoints);
   std::vector<hal::CanBus*> node_ports;
   hal::loopback::Endpoint* host_port;
   std::unique_ptr<can::BusClient> client;
 
   explicit ArmOnBus(const sim::ArmConfig& config, const ServoConfig& servo = servo_1kHz())
       : arm(config, servo) {
-    for (int i = 0; i < arm.joints(); ++i) node_ports.push_back(bus.attach());
+    for (int i = 0; i < arm.joints(); ++i) {
+      FilteredPort& f = filtered[static_cast<std::size_t>(i)];
+      f.port = bus.attach();
+      f.node = static_cast<std::uint8_t>(i + 1);
+      node_ports.push_back(&f);
+    }
     host_port = bus.attach();
     client = std::make_unique<can::BusClient>(*host_port, [this] { arm.tick(node_ports.data()); });
   }
@@ -108,11 +131,22 @@ tools::ArmBusOptions bus_options(closed_loop::ArmControllerKind kind, double sec
 // which the firmware feeds back itself every servo tick) is computed from a measurement up to
 // two control periods old (telemetry sent, the setpoint applied from the next tick), and the
 // friction term b_v theta' from the firmware's velocity estimate, which lags 1.5 ms more (the
-// 1 ms velocity filter and half a tick of differencing). On the fastest joint (joint 3:
-// |d3 theta_d/dt3| < 20 rad/s^3, |theta_d''| < 5.2 rad/s^2, J = 1 kg m^2, |T| < 1.2, b_v = 8
-// N·m·s/rad) that is |du| < 1.2 * 20 * 2e-3 + 8 * 5.2 * 3.5e-3 = 0.19 N·m, so
-// |e| < 0.19 / (J G_P) = 4.9e-4 rad.
-constexpr double kBusDelayErrorBound_rad = 4.9e-4;
+// 1 ms velocity filter and half a tick of differencing). So |du_i| < |T_i| |theta_d,i'''| 2 dt +
+// b_v |theta_d,i''| 3.5 dt and |e_i| < |du_i| / (J G_P), with |T_i| <= 1 + i / n (row i of
+// N^-1 D: i entries of magnitude <= 1 / n, 0-based i) and the trajectory's bounds
+// |theta_d'''| <= A w1^3 + A/3 w2^3, |theta_d''| <= A w1^2 + A/3 w2^2 (closed_loop/arm_loop.hpp).
+// Joint 3 of the default arm (w1 = 1.74 rad/s): 1.2 * 19.9 * 2e-3 + 8 * 5.19 * 3.5e-3 =
+// 0.19 N·m, 4.8e-4 rad.
+double bus_delay_error_bound_rad(int i, const sim::ArmJointConfig& joint, double dt_s = 1e-3) {
+  const double A = 0.5, w1 = 1.0 + 0.37 * i, w2 = 2.7 * w1;
+  const double jerk = A * w1 * w1 * w1 + A / 3.0 * w2 * w2 * w2;
+  const double accel = A * w1 * w1 + A / 3.0 * w2 * w2;
+  const double T_bound = 1.0 + i / joint.gear_ratio;
+  const double J = joint.gear_ratio * joint.gear_ratio * joint.rotor_inertia_kgm2;
+  const double du = T_bound * jerk * 2.0 * dt_s + joint.viscous_Nms_per_rad * accel * 3.5 * dt_s;
+  return du / (J * arm_control::JtfGains{}.G_P_per_s2);
+}
+const double kBusDelayErrorBound_rad = bus_delay_error_bound_rad(2, sim::ArmJointConfig{});
 
 TEST(ArmOverBus, JtfTracksWithExactSensors) {
   ArmOnBus a{sim::ArmConfig{}};
@@ -121,7 +155,39 @@ TEST(ArmOverBus, JtfTracksWithExactSensors) {
   print("jtf over the bus, exact", r);
   EXPECT_TRUE(r.run.faults.empty()) << r.run.faults.front();
   EXPECT_EQ(r.run.ticks, 5000);
-  for (double e : r.run.final_error_rad) EXPECT_LT(e, kBusDelayErrorBound_rad);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT(r.run.final_error_rad[i], bus_delay_error_bound_rad(i, sim::ArmJointConfig{}));
+}
+
+// Seven joints, the most an arm may have, on one bus (nodes 1..7): lighter, shorter links
+// (2 kg, 0.3 m) so that the base carries the other six within the torque limit. The same run
+// in-process (closed_loop::run_arm: the torques held over each 1 ms period, no bus) has the
+// held-torque error; the error dynamics are linear in the torque error, so over the bus each
+// joint's error is within that plus its delay bound (above; joint 7's trajectory is the fastest,
+// 3.2 rad/s).
+TEST(ArmOverBus, SevenJointsOnOneBus) {
+  sim::ArmConfig arm;
+  sim::ArmJointConfig light;
+  light.link_mass_kg = 2.0;
+  light.length_m = 0.3;
+  light.link_com_m = 0.15;
+  arm.joints.assign(7, light);
+  ArmOnBus a{arm};
+  const tools::ArmBusOptions o = bus_options(closed_loop::ArmControllerKind::kJtf, 3.0);
+  const tools::ArmBusResult r = tools::run_arm_over_bus(*a.client, arm, o);
+  const closed_loop::ArmRunResult in_process = closed_loop::run_arm(arm, o.run);
+  print("jtf over the bus, 7 joints", r);
+  for (const auto& f : r.run.faults) ADD_FAILURE() << f;
+  EXPECT_EQ(r.run.ticks, 3000);
+  for (int i = 0; i < 7; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    std::printf("joint %d: in-process %.3e + delay bound %.3e\n", i + 1,
+                in_process.final_error_rad[j], bus_delay_error_bound_rad(i, light));
+    EXPECT_LT(r.run.final_error_rad[j],
+              in_process.final_error_rad[j] + bus_delay_error_bound_rad(i, light));
+  }
+  EXPECT_EQ(r.bus.frames_per_period, 28);
+  EXPECT_NEAR(r.bus.max_control_rate_Hz, 0.8e6 / (7 * 500), 1e-9);  // 229 Hz
 }
 
 }  // namespace

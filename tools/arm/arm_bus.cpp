@@ -134,8 +134,8 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     ~ListenerGuard() { client.on_message({}); }
   } guard{client};
   client.on_message(take);
-  // Enabled: a node that refuses answers ERROR, and its telemetry shows it disabled; either
-  // stops the run at its first period.
+  // Enabled: a node that refuses answers ERROR (the listener below records it), or its
+  // telemetry never shows it enabled; either stops the run before its first period.
   for (int i = 0; i < n; ++i)
     client.set_mode(static_cast<std::uint8_t>(i + 1), can::ModeCommand::kEnable);
   // The periods count from here: each node's sets from now on.
@@ -146,7 +146,34 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
   std::int64_t last_k = -1;
   Clock::time_point last_step = Clock::now();
   arm_control::Vec tau_M(n);
-  bool running = true;
+  // Every node's telemetry in torque mode before the first period: a node reads at most
+  // kMaxFramesPerTick frames a tick, and on a bus without kernel filters (the in-process one)
+  // every node reads the commands to all, so the enables may take a few ticks to arrive.
+  constexpr std::int64_t kEnableSets = 50;
+  const Clock::time_point enable_start = Clock::now();
+  while (node_faults.empty()) {
+    while (client.poll()) {
+    }
+    int late = 0;  // a node not yet in torque mode
+    std::int64_t most_sets = 0;
+    for (int i = 0; i < n; ++i) {
+      const NodeTelemetry& t = telemetry[static_cast<std::size_t>(i)];
+      if (t.sets == 0 || t.latest.state.mode != Mode::kTorque) late = i + 1;
+      most_sets = std::max(most_sets, t.sets);
+    }
+    if (late == 0) break;
+    if (most_sets > kEnableSets || Clock::now() - enable_start > Seconds{o.telemetry_timeout_s}) {
+      const std::uint16_t bits =
+          telemetry[static_cast<std::size_t>(late - 1)].latest.state.fault_bits;
+      node_faults.push_back(node_text(late) + ": did not enable" +
+                            (bits != 0 ? " (" + fault_text(bits) + ")" : std::string()));
+      break;
+    }
+    client.wait_for([](const can::Message&) { return true; }, Seconds{0.002});
+  }
+  for (NodeTelemetry& t : telemetry) t.sets = t.used = 0;  // period 0: each node's next set
+  bool running = node_faults.empty();
+  last_step = Clock::now();
   while (running && last_k + 1 < periods) {
     // Everything waiting, each node's latest set kept (by the listener).
     bool any = false;
