@@ -73,6 +73,9 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
   sim::validate(arm);
   check_arm_bus_options(o);
   closed_loop::ArmRunOptions run = o.run;
+  // The torques clipped within TORQUE_SETPOINT's range (a node rejects a setpoint outside it).
+  const can::FieldSpec& tau_field = can::frame_spec(can::Function::kTorqueSetpoint).fields[0];
+  run.torque_limit_Nm = std::min(run.torque_limit_Nm, static_cast<double>(tau_field.max));
   const int n = static_cast<int>(arm.joints.size());
   const Seconds reply_timeout{o.reply_timeout_s};
 
@@ -213,7 +216,9 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     last_k = k;
     last_step = Clock::now();
     for (int i = 0; i < n; ++i) {
-      const double u = firmware_jtf ? tau_M(i) - y.tau_S_Nm(i) : tau_M(i);
+      const double u =
+          std::clamp(firmware_jtf ? tau_M(i) - y.tau_S_Nm(i) : tau_M(i),
+                     static_cast<double>(tau_field.min), static_cast<double>(tau_field.max));
       client.torque(static_cast<std::uint8_t>(i + 1), static_cast<float>(u));
       telemetry[static_cast<std::size_t>(i)].used = telemetry[static_cast<std::size_t>(i)].sets;
     }
