@@ -40,6 +40,10 @@ struct AdaptiveGains {
   // rotor), so 2 holds only alpha_hat away from gross errors: test_arm_run uses 1.03.
   double alpha_bar = 2.0;
   bool projection = true;
+  // The twist angles learnt too (rho_t unknown: arm_control/adaptive_twists.hpp, n <= 3), with
+  // this Gamma for each kinematic coefficient p_l (a product of cosines and sines of the twists).
+  bool adapt_twists = false;
+  double gamma_twist = 1.0e-4;
 };
 
 // rho for a model and a sensor calibration (alpha, beta): the true parameters of an arm, or

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
+#include "common/input_error.hpp"
 #include "sim/arm/arm_config.hpp"
+#include "sim/random.hpp"
 
 namespace jtf::closed_loop {
 
@@ -41,12 +44,27 @@ namespace {
 
 // The estimates the adaptation starts from: the model's rotor parameters with the nominal
 // sensor calibration, alpha_hat at options.alpha_hat0 (NaN: 1 / (1 + gain_error)).
+double alpha_hat0_of(const ArmRunOptions& o) {
+  return std::isnan(o.alpha_hat0) ? 1.0 / (1.0 + o.gain_error) : o.alpha_hat0;
+}
+
 Params initial_estimates(const arm_control::RotorModel& model, const ArmRunOptions& o) {
   const int n = model.joints();
   Params rho = arm_control::rotor_parameters(model, Vec::Ones(n), Vec::Zero(n));
-  const double alpha_hat0 = std::isnan(o.alpha_hat0) ? 1.0 / (1.0 + o.gain_error) : o.alpha_hat0;
-  for (int i = 0; i < n; ++i) rho(param_index(i, Param::kAlpha)) = alpha_hat0;
+  for (int i = 0; i < n; ++i) rho(param_index(i, Param::kAlpha)) = alpha_hat0_of(o);
   return rho;
+}
+
+// The model the controllers are told: the arm's, each twist off by twist_error_rad u with u
+// uniform in [-1, 1] (its own stream of `seed`, so the sensors' draws stay those of run_arm).
+arm_control::RotorModel told_model(const sim::ArmConfig& arm, const ArmRunOptions& o) {
+  arm_control::RotorModel m = rotor_model_of(arm);
+  if (o.twist_error_rad != 0.0) {
+    sim::Rng rng(o.seed ^ 0x7769737473ull);  // "twists"
+    for (int i = 0; i < m.joints(); ++i)
+      m.twist_rad(i) += o.twist_error_rad * (2.0 * rng.uniform() - 1.0);
+  }
+  return m;
 }
 
 }  // namespace
@@ -57,15 +75,33 @@ ArmControlLoop::ArmControlLoop(const sim::ArmConfig& arm, const ArmRunOptions& o
       n_(static_cast<int>(arm.joints.size())),
       dt_(1.0 / o.control_rate_Hz),
       final_from_(periods - periods / 10),
-      model_(rotor_model_of(arm)),
+      model_(told_model(arm, o)),
+      true_model_(rotor_model_of(arm)),
       nominal_{Vec::Ones(n_), Vec::Zero(n_)},
       rho_hat0_(initial_estimates(model_, o)),
       adaptive_(model_, o.adaptive, rho_hat0_),
       sum_sq_(static_cast<std::size_t>(n_), 0.0),
       final_sq_(static_cast<std::size_t>(n_), 0.0) {
   const arm_control::SensorCalibration truth = true_calibration(arm);
-  rho_true_ = arm_control::rotor_parameters(model_, truth.alpha, truth.beta_Nm);
+  rho_true_ = arm_control::rotor_parameters(true_model_, truth.alpha, truth.beta_Nm);
   gamma_ = adaptive_.gamma();
+  if (o.controller == ArmControllerKind::kAdaptive && o.adaptive.adapt_twists) {
+    if (n_ > arm_control::kMaxTwistJoints)
+      throw InputError("--adapt-twists: 1 to 3 joints (the regressor grows as 3^n), got " +
+                       std::to_string(n_));
+    const arm_control::TwistLayout layout = arm_control::twist_layout(n_);
+    twists_.emplace(model_, o.adaptive,
+                    arm_control::twist_parameters(
+                        layout, model_, Vec::Constant(n_, alpha_hat0_of(o)), Vec::Zero(n_)));
+    twist_rho_true_ =
+        arm_control::twist_parameters(layout, true_model_, truth.alpha, truth.beta_Nm);
+    twist_gamma_ = twists_->gamma();
+  }
+}
+
+double ArmControlLoop::alpha_estimate(int i) const {
+  return twists_ ? twists_->estimate(i, Param::kAlpha)
+                 : adaptive_.rho_hat()(param_index(i, Param::kAlpha));
 }
 
 bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
@@ -82,20 +118,28 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   if (o.record_storage && o.controller == ArmControllerKind::kAdaptive) {
     // eq. 19 with the true M_R = T^T J T and rho~ = rho_hat - rho
     const arm_control::RotorTerms tt =
-        arm_control::rotor_terms(model_, y.theta_rad, y.theta_dot_rad_s);
+        arm_control::rotor_terms(true_model_, y.theta_rad, y.theta_dot_rad_s);
     const Vec s = y.theta_dot_rad_s - r.theta_dot_rad_s +
                   o.adaptive.Lambda_per_s * (y.theta_rad - r.theta_rad);
     const Vec Ts = tt.T * s;
-    const Params rho_err = adaptive_.rho_hat() - rho_true_;
-    result_.storage_J.push_back(0.5 * Ts.dot(tt.J.cwiseProduct(Ts)) +
-                                0.5 * rho_err.dot(rho_err.cwiseQuotient(gamma_)));
+    double parameter_term = 0.0;
+    if (twists_) {
+      const arm_control::TwistParams err = twists_->rho_hat() - twist_rho_true_;
+      parameter_term = err.dot(err.cwiseQuotient(twist_gamma_));
+    } else {
+      const Params err = adaptive_.rho_hat() - rho_true_;
+      parameter_term = err.dot(err.cwiseQuotient(gamma_));
+    }
+    result_.storage_J.push_back(0.5 * Ts.dot(tt.J.cwiseProduct(Ts)) + 0.5 * parameter_term);
   }
   switch (o.controller) {
     case ArmControllerKind::kPd: tau_M = arm_control::pd_control(o.pd, y, r); break;
     case ArmControllerKind::kJtf:
       tau_M = arm_control::jtf_inverse_dynamics(model_, nominal_, o.jtf, y, r);
       break;
-    case ArmControllerKind::kAdaptive: tau_M = adaptive_.step(y, r, dt); break;
+    case ArmControllerKind::kAdaptive:
+      tau_M = twists_ ? twists_->step(y, r, dt) : adaptive_.step(y, r, dt);
+      break;
   }
   if (!tau_M.allFinite()) {
     result_.faults.push_back("not_finite");
@@ -108,9 +152,8 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   }
   if (o.controller == ArmControllerKind::kAdaptive)
     for (int i = 0; i < n_; ++i)
-      result_.max_alpha_hat_ratio = std::max(
-          result_.max_alpha_hat_ratio,
-          std::abs(adaptive_.rho_hat()(param_index(i, Param::kAlpha))) / o.adaptive.alpha_bar);
+      result_.max_alpha_hat_ratio =
+          std::max(result_.max_alpha_hat_ratio, std::abs(alpha_estimate(i)) / o.adaptive.alpha_bar);
   const bool final_period = k >= final_from_;
   if (final_period) ++final_steps_;
   for (int i = 0; i < n_; ++i) {
@@ -125,9 +168,8 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
       row.theta_d_rad.push_back(r.theta_rad(i));
       row.theta_rad.push_back(y.theta_rad(i));
       row.tau_M_Nm.push_back(tau_M(i));
-      row.alpha_hat.push_back(o.controller == ArmControllerKind::kAdaptive
-                                  ? adaptive_.rho_hat()(param_index(i, Param::kAlpha))
-                                  : 1.0);
+      row.alpha_hat.push_back(o.controller == ArmControllerKind::kAdaptive ? alpha_estimate(i)
+                                                                           : 1.0);
     }
     result_.trace.push_back(std::move(row));
   }
@@ -153,9 +195,21 @@ ArmRunResult ArmControlLoop::finish() const {
   for (int i = 0; i < n_; ++i)
     for (int p = 0; p < arm_control::kParamsPerJoint; ++p) {
       const auto param = static_cast<Param>(p);
-      res.params.push_back({i, arm_control::param_name(param), rho_used(param_index(i, param)),
+      res.params.push_back({i, arm_control::param_name(param),
+                            twists_ ? twists_->estimate(i, param) : rho_used(param_index(i, param)),
                             rho_true_(param_index(i, param))});
     }
+  // The kinematic coefficients: learnt (adapt_twists) or what the controllers were told.
+  const arm_control::TwistLayout layout = n_ <= arm_control::kMaxTwistJoints
+                                              ? arm_control::twist_layout(n_)
+                                              : arm_control::TwistLayout{};
+  for (int k = 0; k < layout.terms; ++k) {
+    const arm_control::CouplingTerm& t = layout.term[static_cast<std::size_t>(k)];
+    res.params.push_back({t.row, "twist " + t.name(),
+                          twists_ ? twists_->rho_hat()(layout.p_start + k)
+                                  : arm_control::coupling_coefficient(t, model_.twist_rad),
+                          arm_control::coupling_coefficient(t, true_model_.twist_rad)});
+  }
   return res;
 }
 

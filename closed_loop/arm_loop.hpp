@@ -7,9 +7,11 @@
 // largest |alpha_hat| / alpha_bar, a trace, and at the end each estimate next to its true value.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "arm_control/adaptive_jtf.hpp"
+#include "arm_control/adaptive_twists.hpp"
 #include "closed_loop/arm_run.hpp"
 
 namespace jtf::closed_loop {
@@ -24,9 +26,12 @@ arm_control::SensorCalibration true_calibration(const sim::ArmConfig& arm);
 class ArmControlLoop {
  public:
   // `arm` is the arm the controller runs on: its rotor model is what the controllers are told
-  // and its sensors' calibration is the truth the estimates are reported against (the
-  // controllers themselves start from the nominal one). `periods`: how many control periods
-  // the run has (the last 10 % are the final error's). Options as checked by run_arm.
+  // (with the twists off by options.twist_error_rad, drawn from options.seed) and its sensors'
+  // calibration is the truth the estimates are reported against (the controllers themselves
+  // start from the nominal one). options.adaptive.adapt_twists: the adaptive controller learns
+  // the twists too (arm_control/adaptive_twists.hpp; 1 to 3 joints, InputError otherwise).
+  // `periods`: how many control periods the run has (the last 10 % are the final error's). Options
+  // as checked by run_arm.
   ArmControlLoop(const sim::ArmConfig& arm, const ArmRunOptions& options, std::int64_t periods);
 
   // The motor torques for control period k (k >= the previous step's k + 1; a skipped period,
@@ -51,11 +56,14 @@ class ArmControlLoop {
   int n_ = 0;
   double dt_ = 0.0;
   std::int64_t final_from_ = 0, final_steps_ = 0, last_k_ = -1;
-  arm_control::RotorModel model_;
+  arm_control::RotorModel model_, true_model_;
   arm_control::SensorCalibration nominal_;
   arm_control::Params rho_hat0_, rho_true_, gamma_;
   arm_control::Vec start_offset_rad_;  // empty: the trajectory as arm_reference gives it
   arm_control::AdaptiveJtf adaptive_;
+  std::optional<arm_control::AdaptiveJtfTwists> twists_;  // adapt_twists
+  arm_control::TwistParams twist_rho_true_, twist_gamma_;
+  double alpha_estimate(int joint) const;
   std::vector<double> sum_sq_, final_sq_;
   bool saturated_ = false;
   ArmRunResult result_;

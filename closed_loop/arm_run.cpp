@@ -26,6 +26,10 @@ void check_arm_run_options(const ArmRunOptions& o) {
   if (!(o.gain_error >= 0.0 && o.gain_error <= 0.9)) bad("--gain-error", "must be in [0, 0.9]");
   if (!(o.offset_error_Nm >= 0.0 && o.offset_error_Nm <= 100.0))
     bad("--offset-error", "must be in [0, 100] N·m");
+  if (!(o.adaptive.gamma_twist >= 0.0 && o.adaptive.gamma_twist <= 1.0e3))
+    bad("--gamma-twist", "must be in [0, 1e3]");
+  if (!(o.twist_error_rad >= 0.0 && o.twist_error_rad <= 1.0))
+    bad("--twist-error", "must be in [0, 1] rad");
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
   if (!std::isnan(o.alpha_hat0) && !(std::abs(o.alpha_hat0) <= 10.0))

@@ -32,6 +32,7 @@ struct ArmRunOptions {
   double control_rate_Hz = 1000.0;
   double gain_error = 0.0;          // each sensor's true gain: nominal (1 + gain_error u), |u| <= 1
   double offset_error_Nm = 0.0;     // each offset: offset_error_Nm u N·m equivalent, |u| <= 1
+  double twist_error_rad = 0.0;     // the controllers' twists: the arm's + twist_error_rad u
   std::uint64_t seed = 1;           // draws u
   double amplitude_rad = 0.5;       // A of the trajectory
   double initial_error_rad = 0.0;   // the arm starts at rest this far beyond theta_d(0)

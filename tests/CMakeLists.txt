@@ -42,6 +42,7 @@ jtf_test(test_plant LABEL unit LINK jtf_sim)
 jtf_test(test_arm LABEL unit LINK jtf_sim_arm)
 jtf_test(test_arm_yaml LABEL unit LINK jtf_closed_loop_arm)
 jtf_test(test_arm_control LABEL unit LINK jtf_closed_loop_arm)
+jtf_test(test_adaptive_twists LABEL unit LINK jtf_arm_control jtf_sim)
 jtf_test(test_rig_config LABEL unit LINK jtf_closed_loop)
 # Host tools.
 jtf_test(test_sensor_tools LABEL unit LINK jtf_sensor)

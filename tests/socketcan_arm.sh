@@ -43,7 +43,8 @@ import json, sys
 jtf, adaptive = (json.load(open(p)) for p in sys.argv[1:3])
 for r in (jtf, adaptive):
     assert r["experiment"] == "arm" and r["faults"] == [], r["faults"]
-    assert len(r["final_error_rad"]) == 3 and len(r["params"]) == 15
+    # five per joint and the four kinematic coefficients of three joints (c1, c2, c1 c2, s1 s2)
+    assert len(r["final_error_rad"]) == 3 and len(r["params"]) == 19
     # most periods taken (the rest skipped by a late host), every joint within 20 mrad of a
     # trajectory 0.67 rad in amplitude
     assert r["ticks"] > 0.5 * r["seconds"] * r["control_rate_Hz"], r["ticks"]

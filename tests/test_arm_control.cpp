@@ -6,12 +6,14 @@
 #include <Eigen/Dense>
 
 #include "arm_control/adaptive_jtf.hpp"
+#include "arm_control/adaptive_twists.hpp"
 #include "arm_control/jtf_inverse_dynamics.hpp"
 #include "arm_control/pd_control.hpp"
 #include "closed_loop/arm_run.hpp"
 #include "common/constants.hpp"
 #include "sim/arm/arm.hpp"
 #include "sim/random.hpp"
+#include "tests/arm_random.hpp"
 
 #if !defined(__SANITIZE_ADDRESS__)
 // Every allocation of the process passes here (operator new and Eigen call malloc).
@@ -28,11 +30,7 @@ namespace {
 
 using namespace jtf::arm_control;
 
-Vec random_vec(jtf::sim::Rng& rng, int n, double scale) {
-  Vec v(n);
-  for (int i = 0; i < n; ++i) v(i) = (2.0 * rng.uniform() - 1.0) * scale;
-  return v;
-}
+using jtf::test::random_vec;
 
 RotorModel model_of(const jtf::sim::ArmConfig& c) { return jtf::closed_loop::rotor_model_of(c); }
 
@@ -129,6 +127,11 @@ TEST(ArmControl, AControlStepAllocatesNothing) {
   const ArmReference r{Vec::Constant(7, 0.1), Vec::Constant(7, 0.2), Vec::Constant(7, 0.3)};
   const ArmMeasurement y{Vec::Zero(7), Vec::Constant(7, 0.1), Vec::Constant(7, 10.0)};
   const SensorCalibration cal{Vec::Ones(7), Vec::Zero(7)};
+  const RotorModel m3 = model_of(jtf::sim::ArmConfig{});
+  AdaptiveJtfTwists twists(m3, AdaptiveGains{},
+                           twist_parameters(twist_layout(3), m3, Vec::Ones(3), Vec::Zero(3)));
+  const ArmReference r3{Vec::Constant(3, 0.1), Vec::Constant(3, 0.2), Vec::Constant(3, 0.3)};
+  const ArmMeasurement y3{Vec::Zero(3), Vec::Constant(3, 0.1), Vec::Constant(3, 10.0)};
   g_mallocs = 0;
   g_counting = true;
   const Eigen::VectorXd dynamic = Eigen::VectorXd::Ones(7) * 2.0;
@@ -139,9 +142,11 @@ TEST(ArmControl, AControlStepAllocatesNothing) {
   const Vec a = adaptive.step(y, r, 1e-3);
   const Vec b = jtf_inverse_dynamics(m, cal, JtfGains{}, y, r);
   const Vec c = pd_control(PdGains{}, y, r);
+  const Vec d = twists.step(y3, r3, 1e-3);
   g_counting = false;
   EXPECT_EQ(g_mallocs, 0);
-  EXPECT_TRUE(a.allFinite() && b.allFinite() && c.allFinite() && dynamic.allFinite());
+  EXPECT_TRUE(a.allFinite() && b.allFinite() && c.allFinite() && d.allFinite() &&
+              dynamic.allFinite());
 #endif
 }
 

@@ -227,3 +227,65 @@ TEST(ArmRun, ProjectionKeepsAlphaHatWithinItsBound) {
 }
 
 }  // namespace
+
+namespace {
+
+// A direct-drive arm (gear ratio 1, the rotor's 1 kg m^2 on the joint itself): T = I + D, the
+// coupling at full strength, so the twists matter (on the geared default arm N^-1 divides D by
+// 10).
+jtf::sim::ArmConfig direct_drive_arm() {
+  jtf::sim::ArmConfig c;
+  for (auto& j : c.joints) {
+    j.gear_ratio = 1.0;
+    j.rotor_inertia_kgm2 = 1.0;
+  }
+  return c;
+}
+
+// Eq. 19 with rho_t unknown too (arm_control/adaptive_twists.hpp): the controller told twists
+// 0.3 rad off and sensors 30 % / 5 N·m off; V (with the 53 parameters' errors) never rises by
+// more than the integration error, as for the known twists above. It falls slowly: most of V is
+// the kinematic coefficients' error over their small Gamma (0.1^2 / 1e-4 per coefficient), and
+// nothing makes parameters converge without persistent excitation, only V not increase.
+TEST(ArmRun, StorageFunctionWithTheTwistsLearntNeverIncreases) {
+  ArmRunOptions o = options(ArmControllerKind::kAdaptive, 10.0, 0.3, 5.0);
+  o.twist_error_rad = 0.3;
+  o.adaptive.adapt_twists = true;
+  o.record_storage = true;
+  const ArmRunResult r = run_arm(direct_drive_arm(), o);
+  ASSERT_TRUE(r.faults.empty());
+  const std::vector<double>& V = r.storage_J;
+  double lowest = V.front(), rise = 0.0;
+  for (double v : V) {
+    lowest = std::min(lowest, v);
+    rise = std::max(rise, v - lowest);
+  }
+  std::printf("twists learnt: V %.4f -> %.4f J, largest rise %.3e J\n", V.front(), V.back(), rise);
+  EXPECT_LT(V.back(), V.front());
+  EXPECT_LT(rise, 1e-3 * (V.front() - V.back()));
+}
+
+// Twists 0.3 rad off on the direct-drive arm, exact sensors, 30 s: the adaptive controller with
+// the twists taken as told (wrong T in eq. 15) against the same controller learning them: the
+// latter ends with a smaller error in every joint. (Plain JTF, with other gains, for the README.)
+TEST(ArmRun, LearningTheTwistsHelpsWhenTheyAreWrong) {
+  ArmRunOptions o = options(ArmControllerKind::kJtf, 30.0);
+  o.twist_error_rad = 0.3;
+  const ArmRunResult jtf = run_arm(direct_drive_arm(), o);
+  o.controller = ArmControllerKind::kAdaptive;
+  const ArmRunResult known = run_arm(direct_drive_arm(), o);
+  o.adaptive.adapt_twists = true;
+  const ArmRunResult learnt = run_arm(direct_drive_arm(), o);
+  print("jtf, twists 0.3 rad off", jtf);
+  print("adaptive, twists taken as told", known);
+  print("adaptive, twists learnt", learnt);
+  for (const auto& p : learnt.params)
+    if (p.name.rfind("twist", 0) == 0)
+      std::printf("joint %d %-12s %.4f (true %.4f)\n", p.joint + 1, p.name.c_str(), p.estimate,
+                  p.truth);
+  EXPECT_TRUE(jtf.faults.empty() && known.faults.empty() && learnt.faults.empty());
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_LT(learnt.final_error_rad[i], known.final_error_rad[i]);
+}
+
+}  // namespace

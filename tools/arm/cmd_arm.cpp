@@ -24,7 +24,8 @@ void add_arm_command(CLI::App& app, Action& action) {
     std::string interface, config_path, csv_path, svg_path, controller = "jtf";
     double seconds = 10.0, rate_Hz = 1000.0, gain_error = 0.0, alpha_bar = 2.0;
     double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
-    bool no_projection = false;
+    bool no_projection = false, adapt_twists = false;
+    double twist_error_rad = 0.0;
     ArmBusOptions bus;
   };
   auto o = std::make_shared<Options>();
@@ -41,6 +42,9 @@ void add_arm_command(CLI::App& app, Action& action) {
   cmd->add_option("--alpha-bar", o->alpha_bar, "adaptive: eq. 25's bound on |alpha_hat| (2)");
   cmd->add_option("--alpha-hat0", o->alpha_hat0, "adaptive: alpha_hat at the start");
   cmd->add_flag("--no-projection", o->no_projection, "adaptive: without eq. 25's projection");
+  cmd->add_flag("--adapt-twists", o->adapt_twists, "adaptive: learn the twist angles too (n <= 3)");
+  cmd->add_option("--twist-error", o->twist_error_rad,
+                  "the controller told twists off by up to this many rad");
   cmd->add_option("--csv", o->csv_path, "write the trace as CSV");
   cmd->add_option("--svg", o->svg_path, "plot the trace as SVG");
   cmd->callback([o, &action] {
@@ -53,6 +57,8 @@ void add_arm_command(CLI::App& app, Action& action) {
       bus.run.adaptive.alpha_bar = o->alpha_bar;
       bus.run.alpha_hat0 = o->alpha_hat0;
       bus.run.adaptive.projection = !o->no_projection;
+      bus.run.adaptive.adapt_twists = o->adapt_twists;
+      bus.run.twist_error_rad = o->twist_error_rad;
       check_arm_bus_options(bus);
       sim::ArmConfig arm;
       if (!o->config_path.empty()) arm = closed_loop::load_arm_config(o->config_path, arm);

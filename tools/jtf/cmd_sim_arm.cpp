@@ -106,6 +106,12 @@ void add_sim_arm_options(CLI::App& sim, SimArmOptions& o) {
   sim.add_option("--alpha-bar", o.alpha_bar, "arm, adaptive: eq. 25's bound on |alpha_hat| (2)");
   sim.add_option("--alpha-hat0", o.alpha_hat0,
                  "arm, adaptive: alpha_hat at the start (1 / (1 + gain error))");
+  sim.add_option("--twist-error", o.twist_error_rad,
+                 "arm: the controllers' twist angles off by up to this many rad");
+  sim.add_flag("--adapt-twists", o.adapt_twists,
+               "arm, adaptive: learn the twist angles too (rho_t; 1 to 3 joints)");
+  sim.add_option("--gamma-twist", o.gamma_twist,
+                 "arm, adaptive: Gamma of each kinematic coefficient (--adapt-twists)");
   sim.add_option("--payload-step", o.payload_step_kg, "arm: kg added to the payload at T/2");
   sim.add_option("--tip-force", o.tip_force_N, "arm: FX,FY,FZ (N, base axes) on the tip from T/2")
       ->delimiter(',');
@@ -123,6 +129,9 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   run.gain_error = o.gain_error;
   run.offset_error_Nm = o.offset_error_Nm;
   run.adaptive.projection = !o.no_projection;
+  run.twist_error_rad = o.twist_error_rad;
+  run.adaptive.adapt_twists = o.adapt_twists;
+  run.adaptive.gamma_twist = o.gamma_twist;
   run.adaptive.alpha_bar = o.alpha_bar;
   run.alpha_hat0 = o.alpha_hat0;
   run.payload_step_kg = o.payload_step_kg;

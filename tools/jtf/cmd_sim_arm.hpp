@@ -19,6 +19,9 @@ struct SimArmOptions {
   double gain_error = 0.0;
   double offset_error_Nm = 0.0;
   bool no_projection = false;
+  double twist_error_rad = 0.0;  // the controllers' twists off by up to this
+  bool adapt_twists = false;     // adaptive: learn the twists too (n <= 3)
+  double gamma_twist = arm_control::AdaptiveGains{}.gamma_twist;
   double alpha_bar = 2.0;                                        // eq. 25's bound on |alpha_hat_i|
   double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();  // NaN: 1 / (1 + gain_error)
   double payload_step_kg = 0.0;                                  // added at half the run
@@ -26,7 +29,7 @@ struct SimArmOptions {
 };
 
 // Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
-// --alpha-hat0, --payload-step, --tip-force on `sim`.
+// --alpha-hat0, --payload-step, --tip-force, --twist-error, --adapt-twists on `sim`.
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
 
 // The one JSON line of an arm run (jtf sim arm, jtf arm --can): controller, seconds,
