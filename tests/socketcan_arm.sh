@@ -50,7 +50,9 @@ for r in (jtf, adaptive):
     assert r["ticks"] > 0.5 * r["seconds"] * r["control_rate_Hz"], r["ticks"]
     assert max(r["rms_error_rad"]) < 0.02, r["rms_error_rad"]
     b = r["bus"]
-    assert b["frames_per_period"] == 12 and b["worst_case_bits_per_period"] == 3 * (3 * 135 + 95)
+    # compact telemetry (the default): one TELEMETRY_COMPACT and one TORQUE_SETPOINT per joint
+    assert r["telemetry"] == "compact"
+    assert b["frames_per_period"] == 6 and b["worst_case_bits_per_period"] == 3 * (135 + 95)
 # plain JTF keeps the sensors' error; the adaptive run learns them (alpha_i = 0.030 / gain_i)
 for i in range(3):
     assert adaptive["final_error_rad"][i] < jtf["final_error_rad"][i], (i, jtf, adaptive)

@@ -127,24 +127,29 @@ tools::ArmBusOptions bus_options(closed_loop::ArmControllerKind kind, double sec
   return o;
 }
 
-// With exact sensors eq. 10 leaves only the delays' error. The host's u (eq. 10 without tau_J,
-// which the firmware feeds back itself every servo tick) is computed from a measurement up to
-// two control periods old (telemetry sent, the setpoint applied from the next tick), and the
-// friction term b_v theta' from the firmware's velocity estimate, which lags 1.5 ms more (the
-// 1 ms velocity filter and half a tick of differencing). So |du_i| < |T_i| |theta_d,i'''| 2 dt +
-// b_v |theta_d,i''| 3.5 dt and |e_i| < |du_i| / (J G_P), with |T_i| <= 1 + i / n (row i of
-// N^-1 D: i entries of magnitude <= 1 / n, 0-based i) and the trajectory's bounds
-// |theta_d'''| <= A w1^3 + A/3 w2^3, |theta_d''| <= A w1^2 + A/3 w2^2 (closed_loop/arm_loop.hpp).
-// Joint 3 of the default arm (w1 = 1.74 rad/s): 1.2 * 19.9 * 2e-3 + 8 * 5.19 * 3.5e-3 =
-// 0.19 N·m, 4.8e-4 rad.
+// With exact sensors eq. 10 leaves only the delays' and the telemetry's error. The host's u
+// (eq. 10 without tau_J, which the firmware feeds back itself every servo tick) is computed from
+// a measurement up to two control periods old (telemetry sent, the setpoint applied from the next
+// tick), and the friction term b_v theta' from the firmware's velocity estimate, which lags
+// 1.5 ms more (the 1 ms velocity filter and half a tick of differencing). So |du_i| < |T_i|
+// |d3 theta_d,i/dt3| 2 dt + b_v |theta_d,i''| 3.5 dt, with |T_i| <= 1 + i / n (row i of N^-1 D:
+// i entries of magnitude <= 1 / n, 0-based i) and the trajectory's bounds |d3 theta_d/dt3| <=
+// A w1^3 + A/3 w2^3, |theta_d''| <= A w1^2 + A/3 w2^2 (closed_loop/arm_loop.hpp).
+// TELEMETRY_COMPACT sends omega to 1e-3 rad/s: (J G_D + b_v) 0.5e-3 more (tau_S's 1 mV step
+// cancels: u = tau_M - tau_S with tau_S inside tau_M). |e_i| < |du_i| / (J G_P). Joint 3 of the
+// default arm (w1 = 1.74 rad/s): 1.2 * 19.9 * 2e-3 + 8 * 5.19 * 3.5e-3 + 48 * 0.5e-3 =
+// 0.22 N·m, 5.4e-4 rad.
 double bus_delay_error_bound_rad(int i, const sim::ArmJointConfig& joint, double dt_s = 1e-3) {
   const double A = 0.5, w1 = 1.0 + 0.37 * i, w2 = 2.7 * w1;
   const double jerk = A * w1 * w1 * w1 + A / 3.0 * w2 * w2 * w2;
   const double accel = A * w1 * w1 + A / 3.0 * w2 * w2;
   const double T_bound = 1.0 + i / joint.gear_ratio;
   const double J = joint.gear_ratio * joint.gear_ratio * joint.rotor_inertia_kgm2;
-  const double du = T_bound * jerk * 2.0 * dt_s + joint.viscous_Nms_per_rad * accel * 3.5 * dt_s;
-  return du / (J * arm_control::JtfGains{}.G_P_per_s2);
+  const arm_control::JtfGains gains;
+  const double omega_half_step = 0.5 * 1e-3;  // TELEMETRY_COMPACT's omega scale
+  const double du = T_bound * jerk * 2.0 * dt_s + joint.viscous_Nms_per_rad * accel * 3.5 * dt_s +
+                    (J * gains.G_D_per_s + joint.viscous_Nms_per_rad) * omega_half_step;
+  return du / (J * gains.G_P_per_s2);
 }
 const double kBusDelayErrorBound_rad = bus_delay_error_bound_rad(2, sim::ArmJointConfig{});
 
@@ -186,8 +191,13 @@ TEST(ArmOverBus, SevenJointsOnOneBus) {
     EXPECT_LT(r.run.final_error_rad[j],
               in_process.final_error_rad[j] + bus_delay_error_bound_rad(i, light));
   }
-  EXPECT_EQ(r.bus.frames_per_period, 28);
-  EXPECT_NEAR(r.bus.max_control_rate_Hz, 0.8e6 / (7 * 500), 1e-9);  // 229 Hz
+  // Compact telemetry: 7 x (135 + 95) bits a period, and 7 heartbeats + BUS_STATUS at 50 Hz.
+  EXPECT_EQ(r.bus.frames_per_period, 14);
+  EXPECT_EQ(r.bus.bits_per_period, 7 * 230);
+  EXPECT_NEAR(r.bus.max_control_rate_Hz, (0.8e6 - 7 * 2 * 135 * 50.0) / (7 * 230), 1e-9);  // 438
+  const tools::ArmBusLoad full = tools::arm_bus_load(7, 1000.0, can::TelemetryFormat::kFull, 50.0);
+  EXPECT_EQ(full.bits_per_period, 7 * 500);
+  EXPECT_NEAR(full.max_control_rate_Hz, (0.8e6 - 7 * 2 * 135 * 50.0) / (7 * 500), 1e-9);  // 202
 }
 
 }  // namespace
@@ -245,6 +255,25 @@ TEST(ArmOverBus, ASecondRunStartsWhereTheArmIs) {
   print("jtf, second run", second);
   ASSERT_TRUE(second.run.faults.empty()) << second.run.faults.front();
   for (int i = 0; i < 3; ++i) EXPECT_LT(second.run.rms_error_rad[i], kBusDelayErrorBound_rad);
+}
+
+}  // namespace
+
+namespace {
+
+// The full telemetry format (the three frames; the mode and faults from TELEMETRY_STATE) closes
+// the same loop: within the same bound (its omega is a float, no step).
+TEST(ArmOverBus, FullTelemetryTracksToo) {
+  ArmOnBus a{sim::ArmConfig{}};
+  tools::ArmBusOptions o = bus_options(closed_loop::ArmControllerKind::kJtf, 3.0);
+  o.telemetry = can::TelemetryFormat::kFull;
+  const tools::ArmBusResult r = tools::run_arm_over_bus(*a.client, sim::ArmConfig{}, o);
+  print("jtf over the bus, full telemetry", r);
+  for (const auto& f : r.run.faults) ADD_FAILURE() << f;
+  EXPECT_EQ(r.bus.bits_per_period, 3 * 500);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT(r.run.final_error_rad[static_cast<std::size_t>(i)],
+              bus_delay_error_bound_rad(i, sim::ArmJointConfig{}));
 }
 
 }  // namespace

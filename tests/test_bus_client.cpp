@@ -209,6 +209,39 @@ TEST(BusClient, TelemetryIsDecodedIntoRecords) {
   EXPECT_TRUE(b.client.collect_telemetry(1, 5, Seconds(0.02)).empty());
 }
 
+// telemetry_format 1: one TELEMETRY_COMPACT per set, theta to the float bit, omega and tau_S to
+// half their i16 step (0.5e-3 rad/s, 0.5 mV); the record says it is compact and leaves the
+// torque frame's fields at 0. Any other format value is refused and changes nothing.
+TEST(BusClient, CompactTelemetryIsOneFramePerSet) {
+  Bus b;
+  Joint& j = b.add(1);
+  j.rig.adc.counts = 480;
+  for (int k = 1; k <= 100; ++k) {
+    j.rig.encoder.counts = (std::int64_t{1} << 14) * k / 100;
+    j.tick();
+  }
+  for (int k = 0; k < 200; ++k) j.tick();  // at rest: omega decayed below the i16 step
+  EXPECT_EQ(b.client.write_param(1, Param::kTelemetryFormat, 2.0f, kAnswer).status,
+            ParamStatus::kBadValue);
+  ASSERT_TRUE(b.client.write_param(1, Param::kTelemetryFormat, 1.0f, kAnswer).ok());
+  const std::uint64_t sent_before = b.bus.frames_sent();
+  const int ticks_before = b.ticks;
+  const std::vector<TelemetryRecord> records = b.client.collect_telemetry(1, 5, Seconds(0.5));
+  ASSERT_EQ(records.size(), 5u);
+  for (const TelemetryRecord& r : records) {
+    EXPECT_TRUE(r.compact);
+    EXPECT_FLOAT_EQ(r.motion.theta_rad, j.rig.servo.theta_rad);
+    EXPECT_NEAR(r.motion.omega_rad_s, j.rig.servo.omega_rad_s, 0.5e-3f);
+    EXPECT_NEAR(r.state.tau_sensor_V, j.rig.servo.sensor.tau_sensor_V, 0.5e-3f);
+    EXPECT_EQ(r.torque.tau_joint_Nm, 0.0f);
+  }
+  // The default 100 Hz telemetry at the fake servo's rate, and the heartbeat's two frames at
+  // 10 Hz: per telemetry set one frame, not three (the heartbeat's share is bounded above).
+  const double seconds = (b.ticks - ticks_before) / static_cast<double>(j.rig.servo.config.rate_Hz);
+  const double frames = static_cast<double>(b.bus.frames_sent() - sent_before);
+  EXPECT_LE(frames, 100.0 * seconds + 1.0 + 2.0 * (10.0 * seconds + 1.0));
+}
+
 TEST(BusClient, SeveralNodesOnOneBus) {
   Bus b;
   Joint& one = b.add(1);

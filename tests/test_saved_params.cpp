@@ -44,6 +44,7 @@ void configure(Joint& j) {
       {Param::kTelemetryRate, 123.456f},
       {Param::kHeartbeatRate, 7.654321f},
       {Param::kSensorGain, 33.333332f},
+      {Param::kTelemetryFormat, 1.0f},
       {q_coefficient_param(0, QCoefficient::kB0), 0.012345679f},
       {q_coefficient_param(0, QCoefficient::kB1), 0.062831856f},
       {q_coefficient_param(0, QCoefficient::kA1), 0.062831856f},
@@ -89,9 +90,9 @@ TEST(SavedParams, EveryParameterAndTheQComeBackBitForBit) {
   configure(saved);
   std::size_t length = 0;
   const auto record = record_of(saved, length);
-  // Header + one entry per writable parameter but q.commit (13 + q.gain + q.count) and the 20
-  // Q coefficients: 4 + 6 x 35 bytes, within one slot of the flash store.
-  EXPECT_EQ(length, kSavedParamsHeaderBytes + kSavedParamsEntryBytes * 35);
+  // Header + one entry per writable parameter but q.commit (14 + q.gain + q.count) and the 20
+  // Q coefficients: 4 + 6 x 36 bytes, within one slot of the flash store.
+  EXPECT_EQ(length, kSavedParamsHeaderBytes + kSavedParamsEntryBytes * 36);
   static_assert(kSavedParamsMaxBytes <= hal::stm32f405::kParamMaxPayload);
   Joint loaded;
   const SavedParamsResult r =
@@ -121,6 +122,31 @@ TEST(SavedParams, TheRatesArePutBackAsAPairWhateverTheOrder) {
             SavedParamsStatus::kOk);
   EXPECT_EQ(loaded.node.telemetry_rate_Hz, telemetry);
   EXPECT_EQ(loaded.node.heartbeat_rate_Hz, 0.0f);
+}
+
+// A compact-telemetry rate the full format would not carry comes back with its format, although
+// the rate comes before the format in the record; a record without the format keeps the node's
+// and is judged with it.
+TEST(SavedParams, TheCompactFormatComesBackWithItsRate) {
+  const float bitrate = 125.0e3f;
+  Joint saved, loaded;
+  for (Joint* j : {&saved, &loaded}) j->node.bus_bitrate_bps = bitrate;
+  ASSERT_EQ(joint_node_write_param(saved.node, saved.servo, Param::kTelemetryFormat, 1.0f),
+            ParamStatus::kOk);
+  // Above the full format's highest rate with the 10 Hz heartbeat, within the compact one's.
+  const float full_max = robot_bus_load(1.0f, 10.0f, bitrate).max_rate_Hz;
+  const float rate = 1.5f * full_max;
+  ASSERT_LT(rate, robot_bus_load(1.0f, 10.0f, bitrate, TelemetryFormat::kCompact).max_rate_Hz);
+  ASSERT_EQ(joint_node_write_param(saved.node, saved.servo, Param::kTelemetryRate, rate),
+            ParamStatus::kOk);
+  ASSERT_EQ(joint_node_write_param(saved.node, saved.servo, Param::kTelemetryFormat, 0.0f),
+            ParamStatus::kBadValue);  // the full format at this rate: more than the bus
+  std::size_t length = 0;
+  const auto record = record_of(saved, length);
+  ASSERT_EQ(saved_params_apply(loaded.node, loaded.servo, std::span(record.data(), length)).status,
+            SavedParamsStatus::kOk);
+  EXPECT_EQ(loaded.node.telemetry_rate_Hz, rate);
+  EXPECT_EQ(loaded.node.telemetry_format, TelemetryFormat::kCompact);
 }
 
 // A record that fails changes nothing: the joint's configuration stays bit for bit the one it

@@ -194,16 +194,48 @@ void send_bus_status(JointNode& node, hal::CanBus& bus) {
   send(node, bus, out);
 }
 
+// The three telemetry frames (telemetry_format full).
+void send_telemetry(JointNode& node, const Servo& servo, hal::CanBus& bus) {
+  hal::CanFrame motion = frame_for(Function::kTelemetryMotion, node.node_id);
+  encode_field(frame_spec(Function::kTelemetryMotion).fields[0], servo.theta_rad, motion.data);
+  encode_field(frame_spec(Function::kTelemetryMotion).fields[1], servo.omega_rad_s, motion.data);
+  send(node, bus, motion);
+  hal::CanFrame torque = frame_for(Function::kTelemetryTorque, node.node_id);
+  encode_field(frame_spec(Function::kTelemetryTorque).fields[0], servo.sensor.tau_joint_Nm,
+               torque.data);
+  encode_field(frame_spec(Function::kTelemetryTorque).fields[1], servo.tau_motor_cmd_Nm,
+               torque.data);
+  send(node, bus, torque);
+  hal::CanFrame state = frame_for(Function::kTelemetryState, node.node_id);
+  const FrameSpec& st = frame_spec(Function::kTelemetryState);
+  encode_field(st.fields[0], servo.sensor.tau_sensor_V, state.data);
+  encode_field(st.fields[1], static_cast<float>(servo.mode), state.data);
+  encode_field(st.fields[2], joint_node_flags(servo), state.data);
+  encode_field(st.fields[3], servo.faults, state.data);
+  send(node, bus, state);
+}
+
+// TELEMETRY_COMPACT alone (telemetry_format compact).
+void send_compact_telemetry(JointNode& node, const Servo& servo, hal::CanBus& bus) {
+  const FrameSpec& spec = frame_spec(Function::kTelemetryCompact);
+  hal::CanFrame out = frame_for(Function::kTelemetryCompact, node.node_id);
+  encode_field(spec.fields[0], servo.theta_rad, out.data);
+  encode_field(spec.fields[1], servo.omega_rad_s, out.data);
+  encode_field(spec.fields[2], servo.sensor.tau_sensor_V, out.data);
+  send(node, bus, out);
+}
+
 }  // namespace
 
-can::BusLoad robot_bus_load(float telemetry_rate_Hz, float heartbeat_rate_Hz, float bitrate_bps) {
+can::BusLoad robot_bus_load(float telemetry_rate_Hz, float heartbeat_rate_Hz, float bitrate_bps,
+                            TelemetryFormat format) {
   const int frame_bits = can_frame_worst_bits(8);
+  const int set_bits = telemetry_frames(format) * frame_bits;
   const double heartbeat_bits = 2.0 * frame_bits * static_cast<double>(heartbeat_rate_Hz);
-  BusLoad l = bus_load(3 * frame_bits, static_cast<double>(telemetry_rate_Hz),
-                       static_cast<double>(bitrate_bps));
+  BusLoad l =
+      bus_load(set_bits, static_cast<double>(telemetry_rate_Hz), static_cast<double>(bitrate_bps));
   l.load += heartbeat_bits / static_cast<double>(bitrate_bps);
-  l.max_rate_Hz =
-      (kMaxBusLoad * static_cast<double>(bitrate_bps) - heartbeat_bits) / (3.0 * frame_bits);
+  l.max_rate_Hz = (kMaxBusLoad * static_cast<double>(bitrate_bps) - heartbeat_bits) / set_bits;
   return l;
 }
 
@@ -224,23 +256,10 @@ void joint_node_tick(JointNode& node, Servo& servo, hal::CanBus& bus) {
     return true;
   };
   if (due(node.telemetry_rate_Hz, node.ticks_to_telemetry)) {
-    hal::CanFrame motion = frame_for(Function::kTelemetryMotion, node.node_id);
-    encode_field(frame_spec(Function::kTelemetryMotion).fields[0], servo.theta_rad, motion.data);
-    encode_field(frame_spec(Function::kTelemetryMotion).fields[1], servo.omega_rad_s, motion.data);
-    send(node, bus, motion);
-    hal::CanFrame torque = frame_for(Function::kTelemetryTorque, node.node_id);
-    encode_field(frame_spec(Function::kTelemetryTorque).fields[0], servo.sensor.tau_joint_Nm,
-                 torque.data);
-    encode_field(frame_spec(Function::kTelemetryTorque).fields[1], servo.tau_motor_cmd_Nm,
-                 torque.data);
-    send(node, bus, torque);
-    hal::CanFrame state = frame_for(Function::kTelemetryState, node.node_id);
-    const FrameSpec& st = frame_spec(Function::kTelemetryState);
-    encode_field(st.fields[0], servo.sensor.tau_sensor_V, state.data);
-    encode_field(st.fields[1], static_cast<float>(servo.mode), state.data);
-    encode_field(st.fields[2], joint_node_flags(servo), state.data);
-    encode_field(st.fields[3], servo.faults, state.data);
-    send(node, bus, state);
+    if (node.telemetry_format == TelemetryFormat::kCompact)
+      send_compact_telemetry(node, servo, bus);
+    else
+      send_telemetry(node, servo, bus);
   }
   if (due(node.heartbeat_rate_Hz, node.ticks_to_heartbeat)) {
     const FrameSpec& hb = frame_spec(Function::kHeartbeat);

@@ -25,7 +25,8 @@ using SaveConfigFn = SaveOutcome (*)(void* context, const Servo& servo, const Jo
 
 struct JointNode {
   std::uint8_t node_id = 1;
-  float telemetry_rate_Hz = 100.0f;      // 0: off
+  float telemetry_rate_Hz = 100.0f;  // 0: off
+  TelemetryFormat telemetry_format = TelemetryFormat::kFull;
   float bus_bitrate_bps = 1.0e6f;        // the robot bus's, for the rates' bus-load check
   float heartbeat_rate_Hz = 10.0f;       // 0: off
   Mode selected_mode = Mode::kPosition;  // what "enable" starts
@@ -45,9 +46,15 @@ struct JointNode {
 inline constexpr int kMaxFramesPerTick = 16;  // bound on the work of joint_node_tick
 
 // The worst-case load of the node's periodic frames on the robot bus: telemetry (three 8-byte
-// frames) and the heartbeat with its BUS_STATUS (two 8-byte frames), can::bus_load(); max_rate_Hz
-// is the highest telemetry rate that fits with this heartbeat rate.
-can::BusLoad robot_bus_load(float telemetry_rate_Hz, float heartbeat_rate_Hz, float bitrate_bps);
+// frames, or one in the compact format) and the heartbeat with its BUS_STATUS (two 8-byte
+// frames), can::bus_load(); max_rate_Hz is the highest telemetry rate that fits with this
+// heartbeat rate.
+can::BusLoad robot_bus_load(float telemetry_rate_Hz, float heartbeat_rate_Hz, float bitrate_bps,
+                            TelemetryFormat format = TelemetryFormat::kFull);
+// The frames of one telemetry set: 3 (full) or 1 (compact).
+constexpr int telemetry_frames(TelemetryFormat format) {
+  return format == TelemetryFormat::kCompact ? 1 : 3;
+}
 
 // Sets the node id (1..63) and copies the servo's Q into the pending cascade.
 bool joint_node_init(JointNode& node, std::uint8_t node_id, const Servo& servo);

@@ -88,6 +88,7 @@ ParamStatus joint_node_read_param(const JointNode& node, const Servo& servo, Par
       break;
     case Param::kTelemetryRate: value = node.telemetry_rate_Hz; break;
     case Param::kHeartbeatRate: value = node.heartbeat_rate_Hz; break;
+    case Param::kTelemetryFormat: value = static_cast<float>(node.telemetry_format); break;
     case Param::kSensorOffset: value = servo.sensor.sensor_offset_Nm; break;
     case Param::kServoRate: value = servo.config.rate_Hz; break;
     case Param::kNodeId: value = node.node_id; break;
@@ -140,7 +141,8 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
         const bool telemetry = p == Param::kTelemetryRate;
         const float telemetry_Hz = telemetry ? value : node.telemetry_rate_Hz;
         const float heartbeat_Hz = telemetry ? node.heartbeat_rate_Hz : value;
-        if (robot_bus_load(telemetry_Hz, heartbeat_Hz, node.bus_bitrate_bps).load > kMaxBusLoad)
+        if (robot_bus_load(telemetry_Hz, heartbeat_Hz, node.bus_bitrate_bps, node.telemetry_format)
+                .load > kMaxBusLoad)
           return ParamStatus::kBadValue;  // more than the bus can carry
         (telemetry ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
         // The new rate at once: the next frame goes out now (a countdown left from a slow rate
@@ -148,6 +150,19 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
         (telemetry ? node.ticks_to_telemetry : node.ticks_to_heartbeat) = 0;
       }
       return ParamStatus::kOk;
+    case Param::kTelemetryFormat: {
+      const float full = static_cast<float>(TelemetryFormat::kFull);
+      const float compact = static_cast<float>(TelemetryFormat::kCompact);
+      if (value != full && value != compact) return ParamStatus::kBadValue;
+      const TelemetryFormat format =
+          value == compact ? TelemetryFormat::kCompact : TelemetryFormat::kFull;
+      if (robot_bus_load(node.telemetry_rate_Hz, node.heartbeat_rate_Hz, node.bus_bitrate_bps,
+                         format)
+              .load > kMaxBusLoad)
+        return ParamStatus::kBadValue;  // the full format at this rate: more than the bus
+      node.telemetry_format = format;
+      return ParamStatus::kOk;
+    }
     case Param::kQGain: node.pending_q.gain = value; return ParamStatus::kOk;
     case Param::kQCount:
       if (value != std::floor(value) || value < 0.0f || value > static_cast<float>(kMaxBiquads))

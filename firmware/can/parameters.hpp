@@ -33,6 +33,7 @@ enum class Param : std::uint16_t {
   kFramesAccepted = 16,
   kFramesRejected = 17,
   kFramesOtherNodes = 18,
+  kTelemetryFormat = 19,
   kQCoefficients = 20,  // the first of 5 kMaxBiquads: see q_coefficient_param()
   kQGain = 40,
   kQCount = 41,
@@ -44,6 +45,9 @@ constexpr std::uint16_t index_of(Param p) { return static_cast<std::uint16_t>(p)
 
 // supervisor.safe_reaction's values (the float parameter holds the enumerator's value).
 enum class SafeReactionValue : std::uint8_t { kTorqueOff = 0, kDampedHold = 1 };
+
+// telemetry_format's values: the three telemetry frames, or TELEMETRY_COMPACT alone.
+enum class TelemetryFormat : std::uint8_t { kFull = 0, kCompact = 1 };
 
 // The delta-form coefficients of one Q section (firmware/biquad.hpp), in their order on the wire.
 enum class QCoefficient : std::uint8_t { kB0, kB1, kB2, kA1, kA2 };
@@ -116,6 +120,10 @@ inline constexpr ParamSpec kParams[] = {
    "which does not compare RTR) also passes remote frames on those ids, and it counts them; on "
    "a bus without a filter (the in-process loopback bus of the tests) it counts every frame "
    "for another node."},
+  {Param::kTelemetryFormat, "telemetry_format", "0 full, 1 compact", true, 0.0f, 1.0f,
+   "0: TELEMETRY_MOTION, TELEMETRY_TORQUE and TELEMETRY_STATE at telemetry_rate_Hz; 1: "
+   "TELEMETRY_COMPACT alone (theta, omega, tau_S), a third of the bus: what an arm controller "
+   "needs from each joint at 1 kHz (jtf arm --can)"},
   {Param::kQGain, "q.gain", "", true, -100.0f, 100.0f},
   {Param::kQCount, "q.count", "sections", true, 0.0f, 4.0f},
   {Param::kQCommit, "q.commit", "write 1", true, 1.0f, 1.0f},

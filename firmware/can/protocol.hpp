@@ -27,7 +27,8 @@ enum class Function : std::uint8_t {
   kTelemetryState = 0x13,   // tau_S (raw), mode, fault bits
   kHeartbeat = 0x14,
   kError = 0x15,
-  kBusStatus = 0x16,  // the robot bus's error counters, after each heartbeat
+  kBusStatus = 0x16,         // the robot bus's error counters, after each heartbeat
+  kTelemetryCompact = 0x17,  // theta, omega, tau_S in one frame (telemetry_format compact)
 };
 
 // SET_MODE's command.
@@ -233,6 +234,14 @@ inline constexpr FrameSpec kFrames[] = {
     {"flags", 5, FieldType::kU8, 1, "", 0, 255, bits(kStatusFlagNames)},
     {"fault_bits", 6, FieldType::kU16, 1, "", 0, 65535, kFaultBitsValues}},
    "raw sensor output tau_S, mode, flags and fault bits"},
+  {Function::kTelemetryCompact, "TELEMETRY_COMPACT", false, 8, 3,
+   {{"theta", 0, FieldType::kF32, 1, "rad", -kBig, kBig, kNumber},
+    {"omega", 4, FieldType::kI16, 0.001f, "rad/s", -32.768f, 32.767f, kNumber},
+    {"tau_sensor", 6, FieldType::kI16, 0.001f, "V", -32.768f, 32.767f, kNumber}},
+   "rotor angle, velocity and raw sensor output tau_S in one frame, sent instead of the three "
+   "telemetry frames when telemetry_format is 1: an arm controller's period takes 230 bits per "
+   "joint with its TORQUE_SETPOINT, not 500. omega saturates at +/-32.767 rad/s, tau_S at "
+   "+/-32.767 V; mode and faults come with the heartbeat"},
   {Function::kHeartbeat, "HEARTBEAT", false, 8, 5,
    {{"mode", 0, FieldType::kU8, 1, "", 0, 255, enumerated(kModeNames)},
     {"flags", 1, FieldType::kU8, 1, "", 0, 255, bits(kStatusFlagNames)},

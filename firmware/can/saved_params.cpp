@@ -68,10 +68,13 @@ SavedParamsResult saved_params_apply(JointNode& node, Servo& servo,
     return {SavedParamsStatus::kTooShort};
   Servo trial_servo = servo;
   JointNode trial_node = node;
-  // The rates are checked together against the bus (robot_bus_load): both off first, so that
-  // the saved pair is judged as a pair whatever order the entries come in.
+  // The rates are checked together against the bus (robot_bus_load): both off first and the
+  // lighter telemetry format, so that the saved rates and format are judged together whatever
+  // order the entries come in (each write checks the load of what is set so far).
   trial_node.telemetry_rate_Hz = 0.0f;
   trial_node.heartbeat_rate_Hz = 0.0f;
+  trial_node.telemetry_format = TelemetryFormat::kCompact;
+  bool format_in_record = false;
   const std::uint8_t* entry = record.data() + kSavedParamsHeaderBytes;
   for (std::size_t i = 0; i < count; ++i, entry += kSavedParamsEntryBytes) {
     const Param p = static_cast<Param>(get_u16(entry));
@@ -80,6 +83,16 @@ SavedParamsResult saved_params_apply(JointNode& node, Servo& servo,
             ? ParamStatus::kReadOnly  // an action, never in a record
             : joint_node_write_param(trial_node, trial_servo, p, get_f32(entry + 2));
     if (status != ParamStatus::kOk) return {SavedParamsStatus::kRefused, i, p, status};
+    format_in_record = format_in_record || p == Param::kTelemetryFormat;
+  }
+  // A record without the format (saved before it existed) keeps the node's: written last, so
+  // that it is judged against the record's rates.
+  if (!format_in_record) {
+    const ParamStatus status =
+        joint_node_write_param(trial_node, trial_servo, Param::kTelemetryFormat,
+                               static_cast<float>(node.telemetry_format));
+    if (status != ParamStatus::kOk)
+      return {SavedParamsStatus::kRefused, count, Param::kTelemetryFormat, status};
   }
   if (joint_node_write_param(trial_node, trial_servo, Param::kQCommit, 1.0f) != ParamStatus::kOk)
     return {SavedParamsStatus::kQRefused};

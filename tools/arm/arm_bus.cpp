@@ -8,6 +8,7 @@
 #include <string>
 #include <variant>
 
+#include "arm_control/jtf_inverse_dynamics.hpp"
 #include "closed_loop/arm_loop.hpp"
 #include "common/input_error.hpp"
 #include "firmware/can/bus_load.hpp"
@@ -27,6 +28,10 @@ struct NodeTelemetry {
   can::TelemetryRecord latest;
   std::int64_t sets = 0;
   std::int64_t used = 0;  // sets when the controller last took this node's
+  // The node's mode and faults: from its latest full set, or (compact) its latest heartbeat.
+  Mode mode = Mode::kDisabled;
+  std::uint16_t fault_bits = 0;
+  bool state_known = false;
 };
 
 std::string node_text(int node) { return "node " + std::to_string(node); }
@@ -48,15 +53,17 @@ float write_checked(BusClient& client, std::uint8_t node, Param param, float val
 
 }  // namespace
 
-ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, double bitrate_bps) {
+ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, can::TelemetryFormat format,
+                        double heartbeat_rate_Hz, double bitrate_bps) {
   ArmBusLoad l;
-  l.frames_per_period = 4 * joints;
-  l.bits_per_period =
-      joints * (3 * can::can_frame_worst_bits(8) +
-                can::can_frame_worst_bits(can::frame_spec(can::Function::kTorqueSetpoint).length));
-  const can::BusLoad b = can::bus_load(l.bits_per_period, control_rate_Hz, bitrate_bps);
-  l.load_at_rate = b.load;
-  l.max_control_rate_Hz = b.max_rate_Hz;
+  const int frame = can::can_frame_worst_bits(8);
+  const int setpoint =
+      can::can_frame_worst_bits(can::frame_spec(can::Function::kTorqueSetpoint).length);
+  l.frames_per_period = joints * (can::telemetry_frames(format) + 1);
+  l.bits_per_period = joints * (can::telemetry_frames(format) * frame + setpoint);
+  const double heartbeat_bits_s = joints * 2.0 * frame * heartbeat_rate_Hz;
+  l.load_at_rate = (l.bits_per_period * control_rate_Hz + heartbeat_bits_s) / bitrate_bps;
+  l.max_control_rate_Hz = (can::kMaxBusLoad * bitrate_bps - heartbeat_bits_s) / l.bits_per_period;
   return l;
 }
 
@@ -64,6 +71,8 @@ void check_arm_bus_options(const ArmBusOptions& o) {
   closed_loop::check_arm_run_options(o.run);
   if (!(o.watchdog_timeout_s >= 0.002 && o.watchdog_timeout_s <= 10.0))
     throw InputError("--watchdog: must be in [0.002, 10] s");
+  if (!(o.heartbeat_rate_Hz >= 1.0 && o.heartbeat_rate_Hz <= 1000.0))
+    throw InputError("--heartbeat: must be in [1, 1000] Hz");
   if (!(o.run.control_rate_Hz <= 1000.0))
     throw InputError("--rate: at most 1000 Hz (the nodes' highest telemetry rate)");
 }
@@ -99,6 +108,11 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
   const bool firmware_jtf = run.controller == ArmControllerKind::kJtf;
   for (int i = 0; i < n; ++i) {
     const auto node = static_cast<std::uint8_t>(i + 1);
+    // The format first: the node checks each rate against the bus with the format in force.
+    write_checked(client, node, Param::kTelemetryFormat, static_cast<float>(o.telemetry),
+                  reply_timeout);
+    write_checked(client, node, Param::kHeartbeatRate, static_cast<float>(o.heartbeat_rate_Hz),
+                  reply_timeout);
     write_checked(client, node, Param::kTelemetryRate, static_cast<float>(run.control_rate_Hz),
                   reply_timeout);
     write_checked(client, node, Param::kWatchdogTimeout, static_cast<float>(o.watchdog_timeout_s),
@@ -122,11 +136,24 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
       }
       return;
     }
+    if (m.node < 1 || m.node > n) return;
+    NodeTelemetry& t = telemetry[static_cast<std::size_t>(m.node - 1)];
+    if (const auto* hb = std::get_if<can::Heartbeat>(&m.payload)) {
+      if (o.telemetry == can::TelemetryFormat::kCompact) {
+        t.mode = hb->mode;
+        t.fault_bits = hb->fault_bits;
+        t.state_known = true;
+      }
+      return;
+    }
     if (std::optional<can::TelemetryRecord> rec = assembler.add(m)) {
-      if (rec->node < 1 || rec->node > n) return;
-      NodeTelemetry& t = telemetry[static_cast<std::size_t>(rec->node - 1)];
       t.latest = *rec;
       ++t.sets;
+      if (!rec->compact) {
+        t.mode = rec->state.mode;
+        t.fault_bits = rec->state.fault_bits;
+        t.state_known = true;
+      }
     }
   };
 
@@ -149,10 +176,33 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
   std::int64_t last_k = -1;
   Clock::time_point last_step = Clock::now();
   arm_control::Vec tau_M(n);
+  // The measurement of every node's latest set, and the torques sent (u, clipped to the frame).
+  const auto measurement = [&] {
+    arm_control::ArmMeasurement y{arm_control::Vec(n), arm_control::Vec(n), arm_control::Vec(n)};
+    for (int i = 0; i < n; ++i) {
+      const can::TelemetryRecord& rec = telemetry[static_cast<std::size_t>(i)].latest;
+      y.theta_rad(i) = rec.motion.theta_rad;
+      y.theta_dot_rad_s(i) = rec.motion.omega_rad_s;
+      y.tau_S_Nm(i) = rec.state.tau_sensor_V / sim::kNominalSensorGain_V_per_Nm;
+    }
+    return y;
+  };
+  const auto send_torques = [&](const arm_control::Vec& tau, const arm_control::ArmMeasurement& y) {
+    for (int i = 0; i < n; ++i) {
+      const double u =
+          std::clamp(firmware_jtf ? tau(i) - y.tau_S_Nm(i) : tau(i),
+                     static_cast<double>(tau_field.min), static_cast<double>(tau_field.max));
+      client.torque(static_cast<std::uint8_t>(i + 1), static_cast<float>(u));
+      telemetry[static_cast<std::size_t>(i)].used = telemetry[static_cast<std::size_t>(i)].sets;
+    }
+  };
+  arm_control::Vec hold_rad;
   // Every node's telemetry in torque mode before the first period: a node reads at most
   // kMaxFramesPerTick frames a tick, and on a bus without kernel filters (the in-process one)
   // every node reads the commands to all, so the enables may take a few ticks to arrive.
-  constexpr std::int64_t kEnableSets = 50;
+  // (Compact: the heartbeat says, within 1 / heartbeat_rate_Hz.)
+  const std::int64_t kEnableSets =
+      50 + static_cast<std::int64_t>(2.0 * run.control_rate_Hz / o.heartbeat_rate_Hz);
   const Clock::time_point enable_start = Clock::now();
   while (node_faults.empty()) {
     while (client.poll()) {
@@ -161,13 +211,26 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     std::int64_t most_sets = 0;
     for (int i = 0; i < n; ++i) {
       const NodeTelemetry& t = telemetry[static_cast<std::size_t>(i)];
-      if (t.sets == 0 || t.latest.state.mode != Mode::kTorque) late = i + 1;
+      if (t.sets == 0 || !t.state_known || t.mode != Mode::kTorque) late = i + 1;
       most_sets = std::max(most_sets, t.sets);
     }
     if (late == 0) break;
+    // Meanwhile the arm is held where it was when the brakes let go: eq. 10 (the nominal
+    // calibration) on a reference at rest there, at each new set of every node.
+    bool all_new = true;
+    for (const NodeTelemetry& t : telemetry) all_new = all_new && t.sets > t.used;
+    if (all_new) {
+      const arm_control::ArmMeasurement y = measurement();
+      if (hold_rad.size() == 0) hold_rad = y.theta_rad;
+      const arm_control::ArmReference at_rest{hold_rad, arm_control::Vec::Zero(n),
+                                              arm_control::Vec::Zero(n)};
+      const arm_control::Vec hold = arm_control::jtf_inverse_dynamics(
+          loop.model(), {arm_control::Vec::Ones(n), arm_control::Vec::Zero(n)}, run.jtf, y,
+          at_rest);
+      send_torques(hold, y);
+    }
     if (most_sets > kEnableSets || Clock::now() - enable_start > Seconds{o.telemetry_timeout_s}) {
-      const std::uint16_t bits =
-          telemetry[static_cast<std::size_t>(late - 1)].latest.state.fault_bits;
+      const std::uint16_t bits = telemetry[static_cast<std::size_t>(late - 1)].fault_bits;
       node_faults.push_back(node_text(late) + ": did not enable" +
                             (bits != 0 ? " (" + fault_text(bits) + ")" : std::string()));
       break;
@@ -196,16 +259,13 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
       if (!any) client.wait_for([](const can::Message&) { return true; }, Seconds{0.002});
       continue;
     }
-    arm_control::ArmMeasurement y{arm_control::Vec(n), arm_control::Vec(n), arm_control::Vec(n)};
+    const arm_control::ArmMeasurement y = measurement();
     for (int i = 0; i < n; ++i) {
-      const can::TelemetryRecord& rec = telemetry[static_cast<std::size_t>(i)].latest;
-      y.theta_rad(i) = rec.motion.theta_rad;
-      y.theta_dot_rad_s(i) = rec.motion.omega_rad_s;
-      y.tau_S_Nm(i) = rec.state.tau_sensor_V / sim::kNominalSensorGain_V_per_Nm;
-      if (rec.state.mode != Mode::kTorque || rec.state.fault_bits != 0) {
-        node_faults.push_back(node_text(i + 1) + ": " +
-                              (rec.state.fault_bits != 0 ? fault_text(rec.state.fault_bits)
-                                                         : std::string("disabled")));
+      const NodeTelemetry& t = telemetry[static_cast<std::size_t>(i)];
+      if (t.mode != Mode::kTorque || t.fault_bits != 0) {
+        node_faults.push_back(
+            node_text(i + 1) + ": " +
+            (t.fault_bits != 0 ? fault_text(t.fault_bits) : std::string("disabled")));
         running = false;
       }
     }
@@ -215,13 +275,7 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     result.skipped_periods += k - last_k - 1;
     last_k = k;
     last_step = Clock::now();
-    for (int i = 0; i < n; ++i) {
-      const double u =
-          std::clamp(firmware_jtf ? tau_M(i) - y.tau_S_Nm(i) : tau_M(i),
-                     static_cast<double>(tau_field.min), static_cast<double>(tau_field.max));
-      client.torque(static_cast<std::uint8_t>(i + 1), static_cast<float>(u));
-      telemetry[static_cast<std::size_t>(i)].used = telemetry[static_cast<std::size_t>(i)].sets;
-    }
+    send_torques(tau_M, y);
   }
   for (int i = 0; i < n; ++i) {
     client.torque(static_cast<std::uint8_t>(i + 1), 0.0f);
@@ -231,7 +285,7 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
   result.run = loop.finish();
   result.run.faults.insert(result.run.faults.end(), loop_faults.begin(), loop_faults.end());
   result.run.faults.insert(result.run.faults.end(), node_faults.begin(), node_faults.end());
-  result.bus = arm_bus_load(n, run.control_rate_Hz);
+  result.bus = arm_bus_load(n, run.control_rate_Hz, o.telemetry, o.heartbeat_rate_Hz);
   return result;
 }
 

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "closed_loop/arm_run.hpp"
+#include "firmware/can/joint_node.hpp"
+#include "firmware/can/parameters.hpp"
 #include "sim/arm/arm_config.hpp"
 #include "tools/can/bus_client.hpp"
 
@@ -29,20 +31,27 @@ struct ArmBusOptions {
   // of their servo rate), gains; the sensor errors are the arm's (jointd --arm's file), so
   // gain_error / offset_error_Nm only set the adaptation's start (alpha_hat0's default).
   closed_loop::ArmRunOptions run;
+  // The nodes' telemetry: compact (TELEMETRY_COMPACT, one frame per joint and period) or full
+  // (the three frames); the mode and faults then come from the heartbeat, at this rate.
+  can::TelemetryFormat telemetry = can::TelemetryFormat::kCompact;
+  double heartbeat_rate_Hz = 50.0;
   double watchdog_timeout_s = 0.05;  // each node's setpoint watchdog while the run holds it
   double reply_timeout_s = 0.5;      // each parameter transaction
   double telemetry_timeout_s = 0.5;  // no full period from every node this long: the run stops
 };
 
-// The robot-bus load of one control period: every node's three telemetry frames and one
-// TORQUE_SETPOINT, at the worst-case stuffed length (firmware/can/bus_load.hpp).
+// The robot-bus load of the run: per control period every node's telemetry (one 8-byte
+// TELEMETRY_COMPACT, or the three 8-byte frames) and one TORQUE_SETPOINT, plus every node's
+// heartbeat and BUS_STATUS at heartbeat_rate_Hz, at the worst-case stuffed length
+// (firmware/can/bus_load.hpp).
 struct ArmBusLoad {
   int frames_per_period = 0;
   int bits_per_period = 0;
   double load_at_rate = 0.0;         // at the run's control rate, on a 1 Mbit/s bus
   double max_control_rate_Hz = 0.0;  // the rate whose load is can::kMaxBusLoad (80 %)
 };
-ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, double bitrate_bps = 1.0e6);
+ArmBusLoad arm_bus_load(int joints, double control_rate_Hz, can::TelemetryFormat format,
+                        double heartbeat_rate_Hz, double bitrate_bps = 1.0e6);
 
 struct ArmBusResult {
   closed_loop::ArmRunResult run;

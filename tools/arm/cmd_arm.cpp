@@ -21,7 +21,8 @@ namespace jtf::tools {
 
 void add_arm_command(CLI::App& app, Action& action) {
   struct Options {
-    std::string interface, config_path, csv_path, svg_path, controller = "jtf";
+    std::string interface, config_path, csv_path, svg_path, controller = "jtf",
+                                                            telemetry = "compact";
     double seconds = 10.0, rate_Hz = 1000.0, gain_error = 0.0, alpha_bar = 2.0;
     double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
     bool no_projection = false, adapt_twists = false;
@@ -37,6 +38,10 @@ void add_arm_command(CLI::App& app, Action& action) {
   cmd->add_option("--seconds", o->seconds, "run length (10 s)");
   cmd->add_option("--rate", o->rate_Hz, "control rate = the nodes' telemetry rate (1000 Hz)");
   cmd->add_option("--watchdog", o->bus.watchdog_timeout_s, "each node's setpoint watchdog (s)");
+  cmd->add_option("--telemetry", o->telemetry,
+                  "compact (TELEMETRY_COMPACT, default) | full (the three telemetry frames)");
+  cmd->add_option("--heartbeat", o->bus.heartbeat_rate_Hz,
+                  "the nodes' heartbeat rate during the run (50 Hz: the mode and faults)");
   cmd->add_option("--gain-error", o->gain_error,
                   "adaptive: the sensors' gain error bound; alpha_hat starts at 1 / (1 + it)");
   cmd->add_option("--alpha-bar", o->alpha_bar, "adaptive: eq. 25's bound on |alpha_hat| (2)");
@@ -50,6 +55,12 @@ void add_arm_command(CLI::App& app, Action& action) {
   cmd->callback([o, &action] {
     action = [o] {
       ArmBusOptions bus = o->bus;
+      if (o->telemetry == "compact")
+        bus.telemetry = can::TelemetryFormat::kCompact;
+      else if (o->telemetry == "full")
+        bus.telemetry = can::TelemetryFormat::kFull;
+      else
+        throw InputError("--telemetry: must be compact or full, got '" + o->telemetry + "'");
       bus.run.controller = arm_controller_kind(o->controller);
       bus.run.seconds = o->seconds;
       bus.run.control_rate_Hz = o->rate_Hz;
@@ -86,7 +97,8 @@ void add_arm_command(CLI::App& app, Action& action) {
       extra.precision(6);
       extra << ", \"interface\": \""
             << o->interface << "\", \"control_rate_Hz\": " << bus.run.control_rate_Hz
-            << ", \"skipped_periods\": " << r.skipped_periods
+            << ", \"skipped_periods\": " << r.skipped_periods << ", \"telemetry\": \""
+            << o->telemetry << "\", \"heartbeat_rate_Hz\": " << bus.heartbeat_rate_Hz
             << ", \"bus\": {\"frames_per_period\": " << r.bus.frames_per_period
             << ", \"worst_case_bits_per_period\": " << r.bus.bits_per_period
             << ", \"load_at_1Mbit\": " << r.bus.load_at_rate

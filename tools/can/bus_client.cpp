@@ -43,6 +43,7 @@ Message decode_message(const hal::CanFrame& frame) {
       m.payload = State{field(0), static_cast<Mode>(as<std::uint8_t>(field(1))),
                         as<std::uint8_t>(field(2)), as<std::uint16_t>(field(3))};
       break;
+    case Function::kTelemetryCompact: m.payload = Compact{field(0), field(1), field(2)}; break;
     case Function::kHeartbeat:
       m.payload = Heartbeat{static_cast<Mode>(as<std::uint8_t>(field(0))),
                             as<std::uint8_t>(field(1)), as<std::uint16_t>(field(2)),
@@ -72,6 +73,15 @@ std::optional<TelemetryRecord> TelemetryAssembler::add(const Message& m) {
     } else {
       p = Partial{};
     }
+  } else if (const auto* compact = std::get_if<Compact>(&m.payload)) {
+    p = Partial{};
+    TelemetryRecord record;
+    record.node = m.node;
+    record.timestamp_ns = m.frame.timestamp_ns;
+    record.compact = true;
+    record.motion = Motion{compact->theta_rad, compact->omega_rad_s};
+    record.state.tau_sensor_V = compact->tau_sensor_V;
+    return record;
   } else if (const auto* state = std::get_if<State>(&m.payload)) {
     const bool complete = p.motion && p.torque;
     TelemetryRecord record = p.record;
@@ -272,7 +282,8 @@ std::vector<TelemetryRecord> BusClient::collect_telemetry(std::uint8_t node, std
         [&](const Message& m) {
           return m.node == node && (std::holds_alternative<Motion>(m.payload) ||
                                     std::holds_alternative<Torque>(m.payload) ||
-                                    std::holds_alternative<State>(m.payload));
+                                    std::holds_alternative<State>(m.payload) ||
+                                    std::holds_alternative<Compact>(m.payload));
         },
         gap_timeout);
     if (!m) break;

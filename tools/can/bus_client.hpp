@@ -51,6 +51,9 @@ struct State {
   std::uint8_t flags = 0;  // StatusFlag bits
   std::uint16_t fault_bits = 0;
 };
+struct Compact {  // TELEMETRY_COMPACT (telemetry_format compact)
+  float theta_rad = 0.0f, omega_rad_s = 0.0f, tau_sensor_V = 0.0f;
+};
 struct Heartbeat {
   Mode mode = Mode::kDisabled;
   std::uint8_t flags = 0;  // StatusFlag bits
@@ -70,7 +73,7 @@ struct ErrorReport {
 // std::monostate: not a joint -> host frame of the protocol (a command, another protocol's
 // frame, a wrong length).
 using Payload =
-    std::variant<std::monostate, Motion, Torque, State, Heartbeat, ParamAck, ErrorReport>;
+    std::variant<std::monostate, Motion, Torque, State, Compact, Heartbeat, ParamAck, ErrorReport>;
 
 struct Message {
   hal::CanFrame frame;    // as received
@@ -81,10 +84,12 @@ struct Message {
 Message decode_message(const hal::CanFrame& frame);
 
 // One telemetry set of a node: its TELEMETRY_MOTION, TELEMETRY_TORQUE and TELEMETRY_STATE, sent
-// in that order at telemetry_rate_Hz.
+// in that order at telemetry_rate_Hz; or (compact) its TELEMETRY_COMPACT: motion and
+// state.tau_sensor_V only, the rest left at its defaults (the mode and faults: the heartbeat's).
 struct TelemetryRecord {
   std::uint8_t node = 0;
   std::uint64_t timestamp_ns = 0;  // of the TELEMETRY_MOTION frame (0 when the bus has none)
+  bool compact = false;            // from a TELEMETRY_COMPACT
   Motion motion;
   Torque torque;
   State state;
@@ -92,7 +97,7 @@ struct TelemetryRecord {
 
 // Assembles telemetry records from messages, for every node: a record is complete at the
 // TELEMETRY_STATE that follows a TELEMETRY_MOTION and a TELEMETRY_TORQUE of the same node (a set
-// missing a frame is dropped).
+// missing a frame is dropped), or at a TELEMETRY_COMPACT.
 class TelemetryAssembler {
  public:
   std::optional<TelemetryRecord> add(const Message& message);
