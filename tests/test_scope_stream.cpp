@@ -146,6 +146,24 @@ TEST(ScopeStream, TellsModeAndFaultChangesByName) {
                    "false,\"jtf\":true,\"faults\":[\"overload\",\"watchdog\"]}"));
 }
 
+// A node in the compact telemetry format (TELEMETRY_COMPACT: no state) is plotted from its
+// compact frames and its status comes from its heartbeat: no "disabled" made up from a frame
+// that does not carry the mode.
+TEST(ScopeStream, ACompactNodesStatusComesFromItsHeartbeat) {
+  ScopeStream s({});
+  s.add(decode_message(frame(Function::kHeartbeat, 2,
+                             {static_cast<float>(Mode::kTorque), 1.0f, 0.0f, 0.0f, 7.0f}, 0)));
+  for (int k = 0; k < 3; ++k)
+    s.add(decode_message(
+        frame(Function::kTelemetryCompact, 2, {0.25f * k, 1.0f, 0.3f}, 1'000'000ull * k)));
+  const std::string events = joined(s.take());
+  EXPECT_NE(events.find("\"node\":2,\"t\":0,\"mode\":\"torque\",\"enabled\":true"),
+            std::string::npos)
+      << events;
+  EXPECT_EQ(events.find("\"mode\":\"disabled\""), std::string::npos) << events;
+  EXPECT_NE(s.stats_json().find("\"2\":3"), std::string::npos) << s.stats_json();  // 3 records
+}
+
 TEST(ScopeHub, EveryReaderGetsEveryEventAndALaggardIsToldWhatItLost) {
   ScopeHub hub;
   std::uint64_t a = hub.oldest(), b = hub.oldest();

@@ -67,11 +67,21 @@ void ScopeStream::add(const Message& m) {
     if (spec->function == Function::kTorqueSetpoint)
       node.setpoints.tau_u_Nm = decode_field(spec->fields[0], m.frame.data);
   }
-  const std::optional<TelemetryRecord> record = assembler_.add(m);
-  if (!record) return;
-  ++node.records;
-  node.pending.push_back({t_s, *record, node.setpoints});
-  const State& s = record->state;
+  // The node's state: from its TELEMETRY_STATE, or its heartbeat (the same mode, flags and
+  // faults; what a node in the compact telemetry format sends them in).
+  State s;
+  if (const auto* hb = std::get_if<Heartbeat>(&m.payload)) {
+    s.mode = hb->mode;
+    s.flags = hb->flags;
+    s.fault_bits = hb->fault_bits;
+  } else {
+    const std::optional<TelemetryRecord> record = assembler_.add(m);
+    if (!record) return;
+    ++node.records;
+    node.pending.push_back({t_s, *record, node.setpoints});
+    if (record->compact) return;  // no state in it
+    s = record->state;
+  }
   if (node.has_state && s.mode == node.last.mode && s.flags == node.last.flags &&
       s.fault_bits == node.last.fault_bits)
     return;
