@@ -28,6 +28,8 @@ void check_arm_run_options(const ArmRunOptions& o) {
     bad("--offset-error", "must be in [0, 100] N·m");
   if (!(o.adaptive.gamma_twist >= 0.0 && o.adaptive.gamma_twist <= 1.0e3))
     bad("--gamma-twist", "must be in [0, 1e3]");
+  if (o.adaptive.adapt_twists && o.controller != ArmControllerKind::kAdaptive)
+    bad("--adapt-twists", "only with --controller adaptive");
   if (!(o.twist_error_rad >= 0.0 && o.twist_error_rad <= 1.0))
     bad("--twist-error", "must be in [0, 1] rad");
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
