@@ -196,7 +196,10 @@ AdaptiveJtfTwists::Rows AdaptiveJtfTwists::rows(const ArmMeasurement& y, const V
 
 Vec AdaptiveJtfTwists::regressor_times(const TwistParams& rho, const ArmMeasurement& y,
                                        const Vec& v_dot, const Vec& v) const {
-  const Rows r = rows(y, v_dot, v);
+  return regressor_times(rho, rows(y, v_dot, v));
+}
+
+Vec AdaptiveJtfTwists::regressor_times(const TwistParams& rho, const Rows& r) const {
   const int n = layout_.joints;
   Vec out(n);
   for (int i = 0; i < n; ++i) {
@@ -252,7 +255,7 @@ Vec AdaptiveJtfTwists::step(const ArmMeasurement& y, const ArmReference& ref, do
     const CouplingTerm& t = layout_.term[ks];
     T_hat(t.row, t.col) += rho_hat_(layout_.p_start + k) * r.f[ks] / model_.gear_ratio(t.row);
   }
-  const Vec rhs = regressor_times(rho_hat_, y, v_dot, v) - gains_.L_Nms_per_rad * s;
+  const Vec rhs = regressor_times(rho_hat_, r) - gains_.L_Nms_per_rad * s;
   const Vec tau_M = T_hat.transpose().triangularView<Eigen::UnitUpper>().solve(rhs);
   // eq. 17 with Y = [Y_s, -Y_t]: theta1_i' = -Gamma phi_i s_i, pi_l' = -Gamma (f_l / n) phi_i_l
   // s_j_l, p_l' = +Gamma f_l tau_M,i_l s_j_l / n.

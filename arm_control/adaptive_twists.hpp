@@ -94,6 +94,7 @@ class AdaptiveJtfTwists {
  private:
   struct Rows;  // the first-level regressor rows at one state
   Rows rows(const ArmMeasurement& y, const Vec& v_dot, const Vec& v) const;
+  Vec regressor_times(const TwistParams& rho, const Rows& r) const;
 
   RotorModel model_;
   AdaptiveGains gains_;

@@ -7,6 +7,14 @@
 namespace jtf::can {
 namespace {
 
+// The periodic frames of these rates and this telemetry format fit the robot bus
+// (robot_bus_load within kMaxBusLoad).
+bool fits_bus(const JointNode& node, float telemetry_Hz, float heartbeat_Hz,
+              TelemetryFormat format) {
+  return robot_bus_load(telemetry_Hz, heartbeat_Hz, node.bus_bitrate_bps, format).load <=
+         kMaxBusLoad;
+}
+
 constexpr ParamSpec kQCoefficient{Param::kQCoefficients, "q.coefficient", "", true};
 
 float* q_coefficient(BiquadCascade& q, const QCoefficientAt& at) {
@@ -141,8 +149,7 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
         const bool telemetry = p == Param::kTelemetryRate;
         const float telemetry_Hz = telemetry ? value : node.telemetry_rate_Hz;
         const float heartbeat_Hz = telemetry ? node.heartbeat_rate_Hz : value;
-        if (robot_bus_load(telemetry_Hz, heartbeat_Hz, node.bus_bitrate_bps, node.telemetry_format)
-                .load > kMaxBusLoad)
+        if (!fits_bus(node, telemetry_Hz, heartbeat_Hz, node.telemetry_format))
           return ParamStatus::kBadValue;  // more than the bus can carry
         (telemetry ? node.telemetry_rate_Hz : node.heartbeat_rate_Hz) = value;
         // The new rate at once: the next frame goes out now (a countdown left from a slow rate
@@ -156,9 +163,7 @@ ParamStatus joint_node_write_param(JointNode& node, Servo& servo, Param p, float
       if (value != full && value != compact) return ParamStatus::kBadValue;
       const TelemetryFormat format =
           value == compact ? TelemetryFormat::kCompact : TelemetryFormat::kFull;
-      if (robot_bus_load(node.telemetry_rate_Hz, node.heartbeat_rate_Hz, node.bus_bitrate_bps,
-                         format)
-              .load > kMaxBusLoad)
+      if (!fits_bus(node, node.telemetry_rate_Hz, node.heartbeat_rate_Hz, format))
         return ParamStatus::kBadValue;  // the full format at this rate: more than the bus
       node.telemetry_format = format;
       return ParamStatus::kOk;

@@ -196,6 +196,10 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
       telemetry[static_cast<std::size_t>(i)].used = telemetry[static_cast<std::size_t>(i)].sets;
     }
   };
+  const auto every_node_has_a_new_set = [&] {
+    return std::all_of(telemetry.begin(), telemetry.end(),
+                       [](const NodeTelemetry& t) { return t.sets > t.used; });
+  };
   arm_control::Vec hold_rad;
   // Every node's telemetry in torque mode before the first period: a node reads at most
   // kMaxFramesPerTick frames a tick, and on a bus without kernel filters (the in-process one)
@@ -217,9 +221,7 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     if (late == 0) break;
     // Meanwhile the arm is held where it was when the brakes let go: eq. 10 (the nominal
     // calibration) on a reference at rest there, at each new set of every node.
-    bool all_new = true;
-    for (const NodeTelemetry& t : telemetry) all_new = all_new && t.sets > t.used;
-    if (all_new) {
+    if (every_node_has_a_new_set()) {
       const arm_control::ArmMeasurement y = measurement();
       if (hold_rad.size() == 0) hold_rad = y.theta_rad;
       const arm_control::ArmReference at_rest{hold_rad, arm_control::Vec::Zero(n),
@@ -245,12 +247,8 @@ ArmBusResult run_arm_over_bus(BusClient& client, const sim::ArmConfig& arm,
     bool any = false;
     while (client.poll()) any = true;
     std::int64_t k = std::numeric_limits<std::int64_t>::max();  // every node has a set for it
-    bool all_new = true;
-    for (const NodeTelemetry& t : telemetry) {
-      all_new = all_new && t.sets > t.used;
-      k = std::min(k, t.sets - 1);
-    }
-    if (!all_new || k <= last_k) {
+    for (const NodeTelemetry& t : telemetry) k = std::min(k, t.sets - 1);
+    if (!every_node_has_a_new_set() || k <= last_k) {
       if (Clock::now() - last_step > Seconds{o.telemetry_timeout_s}) {
         result.run.faults.push_back("telemetry_lost");
         break;
