@@ -1,6 +1,7 @@
 #include "sim/plant.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -57,10 +58,12 @@ Plant::Plant(const PlantConfig& config)
   A_(l + 1, l + 1) = -c / I;
   B_(l + 1, 2) = 1.0 / I;
 
-  x_ = Eigen::VectorXd::Zero(n);
+  state_size_ = n;
+  zoh_rows_ = (n + 3) / 4 * 4;
+  x_ = Eigen::VectorXd::Zero(zoh_rows_);  // the state, then zeros to zoh_rows_
   x_(r) = config.initial_theta_rad;
   x_(l) = config.initial_theta_rad;
-  x_next_ = x_;
+  x_next_ = Eigen::VectorXd::Zero(zoh_rows_);
   prepare(config.max_step_s);
   check_rest_is_kept(r, l);
 
@@ -78,7 +81,7 @@ void Plant::check_rest_is_kept(int r, int l) const {
   // the sensor's spring: a resting joint then ran away to 1e13 rad). Refused when one sub-step
   // moves a joint resting at 1 rad by more than 1e-3 h (rad, rad/s, actuator state), i.e. a
   // drift of 1e-3 per second.
-  Eigen::VectorXd rest = Eigen::VectorXd::Zero(x_.size());
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(state_size_);
   rest(r) = 1.0;
   rest(l) = 1.0;
   const double drift = (discrete_.Ad * rest - rest).lpNorm<Eigen::Infinity>();
@@ -97,6 +100,15 @@ void Plant::prepare(double h_s) {
   if (h_s == prepared_h_) return;
   discrete_ = discretise_zoh(A_, B_, h_s);
   prepared_h_ = h_s;
+  // The step's copies, each column padded with zero rows to zoh_rows_ (zoh_update).
+  zoh_ad_.assign(static_cast<std::size_t>(zoh_rows_ * state_size_), 0.0);
+  zoh_bd_.assign(static_cast<std::size_t>(zoh_rows_ * 3), 0.0);
+  for (int j = 0; j < state_size_; ++j)
+    for (int i = 0; i < state_size_; ++i)
+      zoh_ad_[static_cast<std::size_t>(j * zoh_rows_ + i)] = discrete_.Ad(i, j);
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < state_size_; ++i)
+      zoh_bd_[static_cast<std::size_t>(j * zoh_rows_ + i)] = discrete_.Bd(i, j);
 }
 
 void Plant::advance(double dt_s) {
@@ -111,37 +123,55 @@ void Plant::advance(double dt_s) {
 
 namespace {
 
-// x <- Ad x + Bd u (Ad, Bd column-major), written out: the Bd u terms first, then Ad's columns
-// added one by one, each entry through `next` so that x is read whole before it is written.
-// N > 0: the state size known at compile time, the loops unrolled into registers; N == 0: the
-// general size n, `next` in the plant's storage. Both compute the same products and add them
-// in the same order, so they give the same bits.
+// Four doubles, element-wise (GCC's vector extension: one AVX register in the AVX2 clone, two
+// SSE2 registers otherwise; each element computed as the scalar code computes it). Always
+// inlined: no call passes a Double4, so -Wpsabi's note on the AVX ABI does not apply (ignored
+// down to the end of step()).
+using Double4 = double __attribute__((vector_size(32)));
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+[[gnu::always_inline]] inline Double4 load4(const double* p) {
+  Double4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// x <- Ad x + Bd u, with Ad and Bd column-major and their columns padded with zero rows to
+// `rows`, a multiple of 4 (x padded with zeros likewise), so that every column is whole vectors:
+// Ad's columns added one by one, then the held nonlinear torques, then the motor command tau_Md
+// last (the servo tick computes it while the rest of the sum can already run). N > 0: the state
+// size known at compile time, the loops unrolled into registers; N == 0: the general size n,
+// `next` in the plant's storage. Both compute the same products and add them in the same order,
+// so they give the same bits.
 template <int N>
 [[gnu::always_inline]] inline void zoh_update(const double* ad, const double* bd,
                                               const double (&u)[3], double* x) {
-  double next[N];
+  constexpr int vectors = (N + 3) / 4, rows = 4 * vectors;
+  Double4 next[vectors];
+  for (int v = 0; v < vectors; ++v) next[v] = load4(ad + 4 * v) * x[0];
 #pragma GCC unroll 8
-  for (int i = 0; i < N; ++i) next[i] = bd[i] * u[0] + bd[N + i] * u[1] + bd[2 * N + i] * u[2];
-#pragma GCC unroll 8
-  for (int j = 0; j < N; ++j) {
+  for (int j = 1; j < N; ++j) {
     const double xj = x[j];
-#pragma GCC unroll 8
-    for (int i = 0; i < N; ++i) next[i] += ad[j * N + i] * xj;
+    for (int v = 0; v < vectors; ++v) next[v] += load4(ad + j * rows + 4 * v) * xj;
   }
-#pragma GCC unroll 8
-  for (int i = 0; i < N; ++i) x[i] = next[i];
+  for (int v = 0; v < vectors; ++v) {
+    const Double4 sum =
+        (next[v] + (load4(bd + rows + 4 * v) * u[1] + load4(bd + 2 * rows + 4 * v) * u[2])) +
+        load4(bd + 4 * v) * u[0];
+    std::memcpy(x + 4 * v, &sum, sizeof sum);
+  }
 }
 
-void zoh_update(Eigen::Index n, const double* ad, const double* bd, const double (&u)[3], double* x,
-                double* next) {
-  for (Eigen::Index i = 0; i < n; ++i)
-    next[i] = bd[i] * u[0] + bd[n + i] * u[1] + bd[2 * n + i] * u[2];
-  for (Eigen::Index j = 0; j < n; ++j) {
+void zoh_update(Eigen::Index n, Eigen::Index rows, const double* ad, const double* bd,
+                const double (&u)[3], double* x, double* next) {
+  for (Eigen::Index i = 0; i < rows; ++i) next[i] = ad[i] * x[0];
+  for (Eigen::Index j = 1; j < n; ++j) {
     const double xj = x[j];
-    const double* column = ad + j * n;
-    for (Eigen::Index i = 0; i < n; ++i) next[i] += column[i] * xj;
+    const double* column = ad + j * rows;
+    for (Eigen::Index i = 0; i < rows; ++i) next[i] += column[i] * xj;
   }
-  for (Eigen::Index i = 0; i < n; ++i) x[i] = next[i];
+  for (Eigen::Index i = 0; i < rows; ++i)
+    x[i] = (next[i] + (bd[rows + i] * u[1] + bd[2 * rows + i] * u[2])) + bd[i] * u[0];
 }
 
 }  // namespace
@@ -156,21 +186,23 @@ JTF_SIM_AVX2_CLONES void Plant::step(double h_s) {
     const double w = omega_rotor_rad_s();
     rotor_torque = -(rotor.coulomb_Nm * w / std::sqrt(w * w + coulomb_vs2_));
   }
-  const double gravity = gravity_lever_ != 0.0 ? gravity_lever_ * std::sin(theta_load_rad()) : 0.0;
+  const double gravity =
+      gravity_lever_ != 0.0 ? gravity_lever_ * gravity_sine_(theta_load_rad()) : 0.0;
   const double u[3] = {tau_Md_, rotor_torque, -gravity + tau_d_};
-  const double* ad = discrete_.Ad.data();
-  const double* bd = discrete_.Bd.data();
+  const double* ad = zoh_ad_.data();
+  const double* bd = zoh_bd_.data();
   double* x = x_.data();
-  switch (x_.size()) {  // n_act + 4: the chapter's second-order H(s) gives 6
+  switch (state_size_) {  // n_act + 4: the chapter's second-order H(s) gives 6
     case 4: zoh_update<4>(ad, bd, u, x); break;
     case 5: zoh_update<5>(ad, bd, u, x); break;
     case 6: zoh_update<6>(ad, bd, u, x); break;
     case 7: zoh_update<7>(ad, bd, u, x); break;
     case 8: zoh_update<8>(ad, bd, u, x); break;
-    default: zoh_update(x_.size(), ad, bd, u, x, x_next_.data()); break;
+    default: zoh_update(state_size_, zoh_rows_, ad, bd, u, x, x_next_.data()); break;
   }
   time_s_ += h_s;
 }
+#pragma GCC diagnostic pop
 
 double Plant::tau_motor_Nm() const {
   return (actuator_.C * x_.head(n_act_))(0) + actuator_.D(0, 0) * tau_Md_;

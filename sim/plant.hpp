@@ -15,10 +15,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
+#include "sim/anchored_sine.hpp"
 #include "sim/bridge.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/plant_config.hpp"
@@ -76,10 +78,12 @@ class Plant {
   int n_act_ = 0;
   Eigen::MatrixXd A_, B_;  // continuous linear part; inputs [tau_Md, rotor torque, load torque]
   Discrete discrete_;
+  int state_size_ = 0, zoh_rows_ = 0;    // n_act + 4; n rounded up to a multiple of 4
+  std::vector<double> zoh_ad_, zoh_bd_;  // Ad, Bd padded to zoh_rows_ rows (zoh_update)
   double prepared_h_ = -1.0;
   double advance_dt_ = -1.0;  // the last advance() period and its number of sub-steps
   int advance_steps_ = 0;
-  Eigen::VectorXd x_, x_next_;
+  Eigen::VectorXd x_, x_next_;  // zoh_rows_ long: the state, then zeros
   double tau_Md_ = 0.0, tau_d_ = 0.0, time_s_ = 0.0;
   Bridge bridge_;
   Disturbance disturbance_;
@@ -87,6 +91,7 @@ class Plant {
 
   // Constants of every step and conversion, computed once (by the same expressions).
   double gravity_lever_ = 0.0;           // m g l
+  AnchoredSine gravity_sine_;            // sin(theta_L), anchored near the last one
   double coulomb_vs2_ = 0.0;             // v_s^2
   double counts_per_rev_ = 0.0;          // encoder counts per revolution, as a double
   double encoder_counts_per_rad_ = 0.0;  // counts_per_rev / (2 pi)
