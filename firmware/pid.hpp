@@ -4,10 +4,20 @@
 // u of eq. 26 (in eq. 10 the position/velocity gains G_P, G_D play the same role).
 #pragma once
 #include <algorithm>
+#include <cmath>
 
 #include "firmware/config.hpp"
 
 namespace jtf {
+
+// A first-order decay toward zero (the velocity filter of a joint at rest, the integral's
+// bleed with ki = 0) ends in the float's subnormal range (below 1.2e-38) and can stay there:
+// once the decrement rounds to zero the value no longer moves. Every operation on it then takes
+// a host CPU's slow path (the simulated joint at rest ran 1.6 times slower). Below
+// kDecayedToZero the value is zero: over 25 orders of magnitude under anything the joint
+// resolves (one encoder count per tick is above 1e-3 rad/s).
+inline constexpr float kDecayedToZero = 1e-30f;
+inline float zero_if_decayed(float x) { return std::fabs(x) < kDecayedToZero ? 0.0f : x; }
 
 struct PidState {
   float integral_Nm = 0.0f;  // I: the integral term, already multiplied by ki
@@ -49,8 +59,8 @@ inline float pid_step(const PidConfig& c, float dt_s, PidState& state, const Pid
     integral_rate += c.back_calculation_gain_per_s * (u - unlimited);
   }
   if (c.ki == 0.0f) integral_rate -= state.integral_Nm / kTransferBleedS;  // the offset bleeds
-  state.integral_Nm = std::clamp(state.integral_Nm + integral_rate * dt_s, -c.integrator_limit_Nm,
-                                 c.integrator_limit_Nm);
+  state.integral_Nm = zero_if_decayed(std::clamp(state.integral_Nm + integral_rate * dt_s,
+                                                 -c.integrator_limit_Nm, c.integrator_limit_Nm));
   return u;
 }
 

@@ -51,7 +51,8 @@ float update_encoder(Servo& s, std::int64_t counts) {
   if (s.have_encoder) {
     step_rad = to_float(counts - s.encoder_counts) * rad_per_count;
     const float raw_rad_s = step_rad * s.config.rate_Hz;
-    s.omega_rad_s += s.constants.velocity_blend * (raw_rad_s - s.omega_rad_s);
+    s.omega_rad_s =
+        zero_if_decayed(s.omega_rad_s + s.constants.velocity_blend * (raw_rad_s - s.omega_rad_s));
   }
   s.encoder_counts = counts;
   s.have_encoder = true;

@@ -95,4 +95,35 @@ TEST(Pid, WithoutAnIntegratorTheTransferOffsetBleedsAway) {
   EXPECT_NEAR(rig.motor.last, 5.0f, 1e-2f);
 }
 
+// A decay toward zero ends at zero, not in the float's subnormals, where it would stay (the
+// decrement rounds to nothing) and slow every later tick on the host (zero_if_decayed). The
+// integral's bleed with ki = 0: 15 N·m times 0.999 per tick passes 1e-30 after ~72,000 ticks.
+TEST(Pid, TheBleedOfTheIntegralEndsAtZeroNotInTheSubnormals) {
+  PidConfig c;
+  c.ki = 0.0f;
+  PidState s{15.0f};
+  const PidInput there{0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+  for (int i = 0; i < 100000; ++i) {
+    pid_step(c, 1e-4f, s, there);
+    ASSERT_NE(std::fpclassify(s.integral_Nm), FP_SUBNORMAL) << "tick " << i;
+  }
+  EXPECT_EQ(s.integral_Nm, 0.0f);
+}
+
+// The velocity filter of a joint at rest: one count's step, then the encoder still. The
+// filtered velocity decays by (1 - velocity_blend) per tick and ends exactly at zero.
+TEST(Pid, TheVelocityOfAJointAtRestEndsAtZeroNotInTheSubnormals) {
+  Rig rig;
+  rig.tick();
+  rig.encoder.counts = 1;
+  rig.tick();
+  const float after_the_step = rig.servo.omega_rad_s;
+  EXPECT_GT(after_the_step, 0.0f);
+  for (int i = 0; i < 100000; ++i) {
+    rig.tick();
+    ASSERT_NE(std::fpclassify(rig.servo.omega_rad_s), FP_SUBNORMAL) << "tick " << i;
+  }
+  EXPECT_EQ(rig.servo.omega_rad_s, 0.0f);
+}
+
 }  // namespace

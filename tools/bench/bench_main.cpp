@@ -1,5 +1,5 @@
 // Benchmarks: one full servo tick, one plant step between ticks at 10 kHz, and the two together
-// (the closed loop: one simulated joint tick).
+// (the closed loop: one simulated joint tick), tracking a trajectory and holding a position.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -105,6 +105,36 @@ void BM_ClosedLoop(benchmark::State& state) {
       benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoop);
+
+// The same joint holding theta_d = 0.5 rad against gravity (a joint at rest: an identification
+// run's quiet start, an arm holding a pose), after 2 s of settling, so that what a resting
+// joint's filters decay into is timed too (firmware/pid.hpp, zero_if_decayed).
+void BM_ClosedLoopHolding(benchmark::State& state) {
+  const std::unique_ptr<SimJoint> joint = make_running_joint();
+  const double dt = 1.0 / static_cast<double>(joint->servo.config.rate_Hz);
+  const jtf::PositionSetpoint hold{0.5f, 0.0f, 0.0f};
+  for (int k = 0; k < static_cast<int>(2.0 / dt); ++k) {
+    jtf::servo_set_position(joint->servo, hold);
+    joint->tick();
+  }
+  for (auto _ : state) {
+    jtf::servo_set_position(joint->servo, hold);
+    joint->tick();
+    benchmark::DoNotOptimize(joint->servo.tau_motor_cmd_Nm);
+  }
+  if (joint->servo.faults != 0) state.SkipWithError("the joint faulted");
+  state.counters["realtime_x"] =
+      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoopHolding);
+void BM_One(benchmark::State& state) {
+  const std::unique_ptr<SimJoint> a = make_running_joint();
+  for (auto _ : state) {
+    jtf::servo_set_position(a->servo, {0.1f, 0.0f, 0.0f});
+    a->tick();
+  }
+}
+BENCHMARK(BM_One);
 
 }  // namespace
 
