@@ -38,6 +38,11 @@ struct Score {
 struct Recorder {
   int every = 1, count = 0;
   explicit Recorder(float rate_Hz) : every(std::max(1, static_cast<int>(rate_Hz / 1000.0f))) {}
+  // Room for the next `ticks` ticks' records at once (a 200 s run keeps 200,000: grown one by
+  // one they were copied again and again).
+  void reserve(ExperimentResult& r, int ticks) const {
+    r.trace.reserve(r.trace.size() + static_cast<std::size_t>(ticks / every + 1));
+  }
   void add(ExperimentResult& r, const SimJoint& j, double theta_ref) {
     if (count++ % every != 0) return;
     r.trace.push_back({j.time_s(), theta_ref, static_cast<double>(j.servo.theta_rad),
@@ -100,6 +105,7 @@ struct Run {
     const double t0 = joint.time_s();
     const int n =
         static_cast<int>(std::lround(seconds * static_cast<double>(joint.servo.config.rate_Hz)));
+    recorder.reserve(result, n);
     for (int k = 0; k < n; ++k) {
       const Reference ref = reference(joint.time_s() - t0);
       const double tau_ff = rig.plant.rotor.inertia_kgm2 * ref.alpha +
