@@ -127,14 +127,6 @@ void BM_ClosedLoopHolding(benchmark::State& state) {
       benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopHolding);
-void BM_One(benchmark::State& state) {
-  const std::unique_ptr<SimJoint> a = make_running_joint();
-  for (auto _ : state) {
-    jtf::servo_set_position(a->servo, {0.1f, 0.0f, 0.0f});
-    a->tick();
-  }
-}
-BENCHMARK(BM_One);
 
 }  // namespace
 
