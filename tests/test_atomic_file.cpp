@@ -1,7 +1,7 @@
 // tools/lib/atomic_file: a process killed (SIGKILL) at any moment of a save leaves the old file or
 // the new one, never a truncated or mixed one. The child saves 2 MB versions in a loop (each
 // version one repeated letter, so a mix shows); the parent kills it after a random delay, 40
-// times, and reads what is there each time.
+// times (the last after a save completed), and reads what is there each time.
 #include "tools/lib/atomic_file.hpp"
 #include "tools/lib/input_error.hpp"
 
@@ -25,6 +25,13 @@ std::string read_all(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+char first_byte(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  in.get(c);
+  return c;
 }
 
 constexpr std::size_t kSize = 2u << 20;
@@ -65,7 +72,16 @@ TEST(AtomicFile, AKillDuringASaveLeavesTheOldOrTheNewFile) {
           _exit(3);
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    if (round + 1 < 40) {
+      std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    } else {
+      // The last round kills only after a save completed in it (a loaded machine can take more
+      // than the random delays for a 2 MB save and its fsync): at most 10 s.
+      const char before = first_byte(path);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (first_byte(path) == before && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     kill(child, SIGKILL);
     int status = 0;
     waitpid(child, &status, 0);
@@ -75,7 +91,7 @@ TEST(AtomicFile, AKillDuringASaveLeavesTheOldOrTheNewFile) {
         << "round " << round << ": " << text.size() << " bytes, not one whole version";
     replaced += text[0] != 'a';
   }
-  EXPECT_GT(replaced, 0);  // the kills did land after some completed saves
+  EXPECT_GT(replaced, 0);  // some kills landed after completed saves (the last one does)
 }
 
 // The tools' output files: nothing reaches the target until commit(); an uncommitted file
