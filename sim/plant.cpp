@@ -58,12 +58,10 @@ Plant::Plant(const PlantConfig& config)
   A_(l + 1, l + 1) = -c / I;
   B_(l + 1, 2) = 1.0 / I;
 
-  state_size_ = n;
-  zoh_rows_ = (n + 3) / 4 * 4;
-  x_ = Eigen::VectorXd::Zero(zoh_rows_);  // the state, then zeros to zoh_rows_
+  x_ = Eigen::VectorXd::Zero(zoh_rows());  // the state, then zeros
   x_(r) = config.initial_theta_rad;
   x_(l) = config.initial_theta_rad;
-  x_next_ = Eigen::VectorXd::Zero(zoh_rows_);
+  x_next_ = Eigen::VectorXd::Zero(zoh_rows());
   prepare(config.max_step_s);
   check_rest_is_kept(r, l);
 
@@ -81,7 +79,7 @@ void Plant::check_rest_is_kept(int r, int l) const {
   // the sensor's spring: a resting joint then ran away to 1e13 rad). Refused when one sub-step
   // moves a joint resting at 1 rad by more than 1e-3 h (rad, rad/s, actuator state), i.e. a
   // drift of 1e-3 per second.
-  Eigen::VectorXd rest = Eigen::VectorXd::Zero(state_size_);
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(state_size());
   rest(r) = 1.0;
   rest(l) = 1.0;
   const double drift = (discrete_.Ad * rest - rest).lpNorm<Eigen::Infinity>();
@@ -100,15 +98,13 @@ void Plant::prepare(double h_s) {
   if (h_s == prepared_h_) return;
   discrete_ = discretise_zoh(A_, B_, h_s);
   prepared_h_ = h_s;
-  // The step's copies, each column padded with zero rows to zoh_rows_ (zoh_update).
-  zoh_ad_.assign(static_cast<std::size_t>(zoh_rows_ * state_size_), 0.0);
-  zoh_bd_.assign(static_cast<std::size_t>(zoh_rows_ * 3), 0.0);
-  for (int j = 0; j < state_size_; ++j)
-    for (int i = 0; i < state_size_; ++i)
-      zoh_ad_[static_cast<std::size_t>(j * zoh_rows_ + i)] = discrete_.Ad(i, j);
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < state_size_; ++i)
-      zoh_bd_[static_cast<std::size_t>(j * zoh_rows_ + i)] = discrete_.Bd(i, j);
+  // The step's copies, each column padded with zero rows to zoh_rows() (zoh_update).
+  using Padded = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  const int n = state_size(), rows = zoh_rows();
+  zoh_ad_.assign(static_cast<std::size_t>(rows * n), 0.0);
+  zoh_bd_.assign(static_cast<std::size_t>(rows * 3), 0.0);
+  Padded(zoh_ad_.data(), n, n, Eigen::OuterStride<>(rows)) = discrete_.Ad;
+  Padded(zoh_bd_.data(), n, 3, Eigen::OuterStride<>(rows)) = discrete_.Bd;
 }
 
 void Plant::advance(double dt_s) {
@@ -192,13 +188,13 @@ JTF_SIM_AVX2_CLONES void Plant::step(double h_s) {
   const double* ad = zoh_ad_.data();
   const double* bd = zoh_bd_.data();
   double* x = x_.data();
-  switch (state_size_) {  // n_act + 4: the chapter's second-order H(s) gives 6
+  switch (state_size()) {  // n_act + 4: the chapter's second-order H(s) gives 6
     case 4: zoh_update<4>(ad, bd, u, x); break;
     case 5: zoh_update<5>(ad, bd, u, x); break;
     case 6: zoh_update<6>(ad, bd, u, x); break;
     case 7: zoh_update<7>(ad, bd, u, x); break;
     case 8: zoh_update<8>(ad, bd, u, x); break;
-    default: zoh_update(state_size_, zoh_rows_, ad, bd, u, x, x_next_.data()); break;
+    default: zoh_update(state_size(), zoh_rows(), ad, bd, u, x, x_next_.data()); break;
   }
   time_s_ += h_s;
 }

@@ -78,12 +78,13 @@ class Plant {
   int n_act_ = 0;
   Eigen::MatrixXd A_, B_;  // continuous linear part; inputs [tau_Md, rotor torque, load torque]
   Discrete discrete_;
-  int state_size_ = 0, zoh_rows_ = 0;    // n_act + 4; n rounded up to a multiple of 4
-  std::vector<double> zoh_ad_, zoh_bd_;  // Ad, Bd padded to zoh_rows_ rows (zoh_update)
+  int state_size() const { return n_act_ + 4; }                // the actuator, rotor and load
+  int zoh_rows() const { return (state_size() + 3) / 4 * 4; }  // rounded up to whole vectors
+  std::vector<double> zoh_ad_, zoh_bd_;  // Ad, Bd padded to zoh_rows() rows (zoh_update)
   double prepared_h_ = -1.0;
   double advance_dt_ = -1.0;  // the last advance() period and its number of sub-steps
   int advance_steps_ = 0;
-  Eigen::VectorXd x_, x_next_;  // zoh_rows_ long: the state, then zeros
+  Eigen::VectorXd x_, x_next_;  // zoh_rows() long: the state, then zeros
   double tau_Md_ = 0.0, tau_d_ = 0.0, time_s_ = 0.0;
   Bridge bridge_;
   Disturbance disturbance_;

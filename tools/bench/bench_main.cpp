@@ -66,12 +66,20 @@ void BM_SimStep(benchmark::State& state) {
 }
 BENCHMARK(BM_SimStep);
 
+// A closed-loop run's end: an error if the joint faulted (the figure would time the safe
+// reaction), items = ticks, realtime_x = simulated seconds per wall-clock second.
+void report_closed_loop(benchmark::State& state, const SimJoint& joint, double dt) {
+  if (joint.servo.faults != 0) state.SkipWithError("the joint faulted");
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+  state.counters["realtime_x"] =
+      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 // One tick of the closed loop: servo tick + plant step (1e-4 s), the default rig (the 7.2 kg
 // link, Q = 1) in position mode tracking theta_d = 0.5 sin(2 pi t) rad, so the rotor and the
 // link keep moving (Coulomb friction and gravity away from zero) and the JTF term is busy. The
 // setpoints (with the rotor's feedforward, as the experiments send it) are precomputed for one
-// period so that the trajectory generator's sin() is not timed. realtime_x: simulated seconds
-// per wall-clock second.
+// period so that the trajectory generator's sin() is not timed.
 void BM_ClosedLoop(benchmark::State& state) {
   const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
   const std::unique_ptr<SimJoint> joint = make_running_joint();
@@ -99,10 +107,7 @@ void BM_ClosedLoop(benchmark::State& state) {
     benchmark::DoNotOptimize(joint->servo.tau_motor_cmd_Nm);
     if (++k == setpoints.size()) k = 0;
   }
-  if (joint->servo.faults != 0) state.SkipWithError("the joint faulted");
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-  state.counters["realtime_x"] =
-      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report_closed_loop(state, *joint, dt);
 }
 BENCHMARK(BM_ClosedLoop);
 
@@ -122,9 +127,7 @@ void BM_ClosedLoopHolding(benchmark::State& state) {
     joint->tick();
     benchmark::DoNotOptimize(joint->servo.tau_motor_cmd_Nm);
   }
-  if (joint->servo.faults != 0) state.SkipWithError("the joint faulted");
-  state.counters["realtime_x"] =
-      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report_closed_loop(state, *joint, dt);
 }
 BENCHMARK(BM_ClosedLoopHolding);
 
