@@ -1,5 +1,6 @@
 #include "sim/plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -107,7 +108,7 @@ void Plant::prepare(double h_s) {
   Padded(zoh_bd_.data(), n, 3, Eigen::OuterStride<>(rows)) = discrete_.Bd;
 }
 
-void Plant::advance(double dt_s) {
+void Plant::advance_general(double dt_s) {
   if (!(dt_s > 0.0)) return;
   if (dt_s != advance_dt_) {  // the servo period rarely changes: keep its sub-step split
     advance_steps_ = static_cast<int>(std::ceil(dt_s / config_.max_step_s * (1.0 - 1e-9)));
@@ -123,7 +124,8 @@ namespace {
 // SSE2 registers otherwise; each element computed as the scalar code computes it). Always
 // inlined: no call passes a Double4, so -Wpsabi's note on the AVX ABI does not apply (ignored
 // down to the end of step()).
-using Double4 = double __attribute__((vector_size(32)));
+// Aligned as a double: a spilled one then needs no 32-byte aligned stack frame in step().
+using Double4 = double __attribute__((vector_size(32), aligned(8)));
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 [[gnu::always_inline]] inline Double4 load4(const double* p) {
@@ -158,8 +160,9 @@ template <int N>
   }
 }
 
-void zoh_update(Eigen::Index n, Eigen::Index rows, const double* ad, const double* bd,
-                const double (&u)[3], double* x, double* next) {
+void zoh_update(Eigen::Index n, Eigen::Index rows, const double* ad, const double* bd, double u0,
+                double u1, double u2, double* x, double* next) {
+  const double u[3] = {u0, u1, u2};  // by value: step() keeps u in registers
   for (Eigen::Index i = 0; i < rows; ++i) next[i] = ad[i] * x[0];
   for (Eigen::Index j = 1; j < n; ++j) {
     const double xj = x[j];
@@ -194,7 +197,9 @@ JTF_SIM_AVX2_CLONES void Plant::step(double h_s) {
     case 6: zoh_update<6>(ad, bd, u, x); break;
     case 7: zoh_update<7>(ad, bd, u, x); break;
     case 8: zoh_update<8>(ad, bd, u, x); break;
-    default: zoh_update(state_size(), zoh_rows(), ad, bd, u, x, x_next_.data()); break;
+    default:
+      zoh_update(state_size(), zoh_rows(), ad, bd, u[0], u[1], u[2], x, x_next_.data());
+      break;
   }
   time_s_ += h_s;
 }

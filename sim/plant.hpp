@@ -11,14 +11,11 @@
 // the disturbance are held over each sub-step of at most max_step_s.
 #pragma once
 #include <Eigen/Dense>
-#include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "sim/anchored_sine.hpp"
 #include "sim/bridge.hpp"
@@ -36,7 +33,14 @@ class Plant {
   explicit Plant(const PlantConfig& config);
 
   void set_motor_command(double tau_Md_Nm) { tau_Md_ = tau_Md_Nm; }
-  void advance(double dt_s);  // whole sub-steps of at most max_step_s
+  // Whole sub-steps of at most max_step_s. Inline for the usual call, the same period as the
+  // last one in one sub-step (the simulation's hot path); advance_general() otherwise.
+  void advance(double dt_s) {
+    if (dt_s == advance_dt_ && advance_steps_ == 1) [[likely]]
+      step(prepared_h_);
+    else
+      advance_general(dt_s);
+  }
 
   double time_s() const { return time_s_; }
   double theta_rotor_rad() const { return x_(n_act_); }
@@ -61,6 +65,7 @@ class Plant {
   void set_load_state(double theta_rad, double omega_rad_s);
 
  private:
+  void advance_general(double dt_s);
   void prepare(double h_s);
   void check_rest_is_kept(int rotor_angle, int load_angle) const;
   void step(double h_s);
@@ -70,7 +75,7 @@ class Plant {
   std::int32_t sample_adc_exactly(std::size_t noise_index);
   std::int64_t encoder_counts_exactly() const;
   // The nearest integer to y, if every value within `margin` of y rounds to it too (y is more
-  // than `margin` from a half-integer); false otherwise (and for NaN or |y| >= 2^62).
+  // than `margin` from a half-integer); false otherwise (and for NaN or |y| >= 2^51).
   static bool nearest_integer_if_clear(double y, double margin, std::int64_t& nearest);
 
   PlantConfig config_;
@@ -120,14 +125,15 @@ class Plant {
 };
 
 inline bool Plant::nearest_integer_if_clear(double y, double margin, std::int64_t& nearest) {
-  if (!(std::fabs(y) < 0x1p62)) return false;
-#if defined(__SSE2__)
-  const std::int64_t r = _mm_cvtsd_si64(_mm_set_sd(y));  // the current rounding: to nearest
-#else
-  const std::int64_t r = static_cast<std::int64_t>(std::nearbyint(y));
-#endif
-  nearest = r;
-  return std::fabs(y - static_cast<double>(r)) < 0.5 - margin;
+  // For |y| < 2^51, y + 1.5 2^52 lies in [2^52, 2^53), where the doubles are the integers: the
+  // sum is y rounded to an integer by the current rounding (to nearest, as the conversion
+  // instruction rounds), its bits are that integer plus the bits of 1.5 2^52, and subtracting
+  // 1.5 2^52 back is exact. No round trip through the integer registers before the check.
+  if (!(std::fabs(y) < 0x1p51)) return false;
+  constexpr double kShift = 0x1.8p52;
+  const double shifted = y + kShift;
+  nearest = std::bit_cast<std::int64_t>(shifted) - std::bit_cast<std::int64_t>(kShift);
+  return std::fabs(y - (shifted - kShift)) < 0.5 - margin;
 }
 
 inline std::int32_t Plant::sample_adc() {
@@ -143,7 +149,9 @@ inline std::int32_t Plant::sample_adc() {
     return sample_adc_exactly(k);
   if (!(abs_d <= adc_.reanchor_rad)) [[unlikely]]
     anchor_adc(th);
-  return static_cast<std::int32_t>(std::clamp(r, adc_.min_counts, adc_.max_counts));
+  // The rails (std::clamp by value: by reference it went through the stack).
+  const std::int64_t above_min = r < adc_.min_counts ? adc_.min_counts : r;
+  return static_cast<std::int32_t>(above_min > adc_.max_counts ? adc_.max_counts : above_min);
 }
 
 inline std::int64_t Plant::encoder_counts() const {
