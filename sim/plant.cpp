@@ -160,9 +160,9 @@ template <int N>
   }
 }
 
+// u by value, so that step() keeps u in registers.
 void zoh_update(Eigen::Index n, Eigen::Index rows, const double* ad, const double* bd, double u0,
                 double u1, double u2, double* x, double* next) {
-  const double u[3] = {u0, u1, u2};  // by value: step() keeps u in registers
   for (Eigen::Index i = 0; i < rows; ++i) next[i] = ad[i] * x[0];
   for (Eigen::Index j = 1; j < n; ++j) {
     const double xj = x[j];
@@ -170,7 +170,7 @@ void zoh_update(Eigen::Index n, Eigen::Index rows, const double* ad, const doubl
     for (Eigen::Index i = 0; i < rows; ++i) next[i] += column[i] * xj;
   }
   for (Eigen::Index i = 0; i < rows; ++i)
-    x[i] = (next[i] + (bd[rows + i] * u[1] + bd[2 * rows + i] * u[2])) + bd[i] * u[0];
+    x[i] = (next[i] + (bd[rows + i] * u1 + bd[2 * rows + i] * u2)) + bd[i] * u0;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 // the disturbance are held over each sub-step of at most max_step_s.
 #pragma once
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -149,9 +150,7 @@ inline std::int32_t Plant::sample_adc() {
     return sample_adc_exactly(k);
   if (!(abs_d <= adc_.reanchor_rad)) [[unlikely]]
     anchor_adc(th);
-  // The rails (std::clamp by value: by reference it went through the stack).
-  const std::int64_t above_min = r < adc_.min_counts ? adc_.min_counts : r;
-  return static_cast<std::int32_t>(above_min > adc_.max_counts ? adc_.max_counts : above_min);
+  return static_cast<std::int32_t>(std::clamp(r, adc_.min_counts, adc_.max_counts));
 }
 
 inline std::int64_t Plant::encoder_counts() const {
