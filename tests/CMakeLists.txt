@@ -68,6 +68,12 @@ add_test(NAME cli_rejects_bad_input
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS unit)
 
+# jtf_bench's benchmarks run through without an error (a faulted joint, a replay that left the
+# closed loop's trajectory): briefly, timing nothing (the figures come from tools/run.sh bench).
+add_test(NAME bench_runs_clean COMMAND jtf_bench --benchmark_min_time=0.01)
+set_tests_properties(bench_runs_clean PROPERTIES LABELS simulation
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+
 # The include directions of docs/architecture.md, on the tree and on a tree made to break them.
 add_test(NAME layers_include_directions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh
          ${PROJECT_SOURCE_DIR})

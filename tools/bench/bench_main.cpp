@@ -75,18 +75,14 @@ void report_closed_loop(benchmark::State& state, const SimJoint& joint, double d
       benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// One tick of the closed loop: servo tick + plant step (1e-4 s), the default rig (the 7.2 kg
-// link, Q = 1) in position mode tracking theta_d = 0.5 sin(2 pi t) rad, so the rotor and the
-// link keep moving (Coulomb friction and gravity away from zero) and the JTF term is busy. The
-// setpoints (with the rotor's feedforward, as the experiments send it) are precomputed for one
-// period so that the trajectory generator's sin() is not timed.
-void BM_ClosedLoop(benchmark::State& state) {
-  const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
-  const std::unique_ptr<SimJoint> joint = make_running_joint();
-  const int rate = static_cast<int>(joint->servo.config.rate_Hz);
-  const double dt = 1.0 / rate, w = 2.0 * jtf::kPi, amplitude = 0.5;
-  std::vector<jtf::PositionSetpoint> setpoints(static_cast<std::size_t>(rate));
-  for (int k = 0; k < rate; ++k) {
+// The closed loop's trajectory: theta_d = 0.5 sin(2 pi t) rad for one period at the servo rate,
+// with the rotor's feedforward, as the experiments send it (precomputed, so that the trajectory
+// generator's sin() is not timed).
+std::vector<jtf::PositionSetpoint> tracking_setpoints(const jtf::closed_loop::RigConfig& rig,
+                                                      int rate_Hz) {
+  const double dt = 1.0 / rate_Hz, w = 2.0 * jtf::kPi, amplitude = 0.5;
+  std::vector<jtf::PositionSetpoint> setpoints(static_cast<std::size_t>(rate_Hz));
+  for (int k = 0; k < rate_Hz; ++k) {
     const double t = k * dt;
     const double theta = amplitude * std::sin(w * t), omega = amplitude * w * std::cos(w * t);
     const double alpha = -w * w * theta;
@@ -95,11 +91,27 @@ void BM_ClosedLoop(benchmark::State& state) {
     setpoints[static_cast<std::size_t>(k)] = {static_cast<float>(theta), static_cast<float>(omega),
                                               static_cast<float>(tau_ff)};
   }
-  // Settle onto the trajectory (one period) before timing.
+  return setpoints;
+}
+
+// A running joint settled onto the trajectory (one period).
+std::unique_ptr<SimJoint> make_tracking_joint(const std::vector<jtf::PositionSetpoint>& setpoints) {
+  std::unique_ptr<SimJoint> joint = make_running_joint();
   for (const jtf::PositionSetpoint& sp : setpoints) {
     jtf::servo_set_position(joint->servo, sp);
     joint->tick();
   }
+  return joint;
+}
+
+// One tick of the closed loop: servo tick + plant step (1e-4 s), the default rig (the 7.2 kg
+// link, Q = 1) in position mode tracking theta_d = 0.5 sin(2 pi t) rad, so the rotor and the
+// link keep moving (Coulomb friction and gravity away from zero) and the JTF term is busy.
+void BM_ClosedLoop(benchmark::State& state) {
+  const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
+  const int rate = static_cast<int>(rig.servo.rate_Hz);
+  const std::vector<jtf::PositionSetpoint> setpoints = tracking_setpoints(rig, rate);
+  const std::unique_ptr<SimJoint> joint = make_tracking_joint(setpoints);
   std::size_t k = 0;
   for (auto _ : state) {
     jtf::servo_set_position(joint->servo, setpoints[k]);
@@ -107,9 +119,65 @@ void BM_ClosedLoop(benchmark::State& state) {
     benchmark::DoNotOptimize(joint->servo.tau_motor_cmd_Nm);
     if (++k == setpoints.size()) k = 0;
   }
-  report_closed_loop(state, *joint, dt);
+  report_closed_loop(state, *joint, 1.0 / rate);
 }
 BENCHMARK(BM_ClosedLoop);
+
+// What of BM_ClosedLoop is the simulation: the same ticks without the servo core. One period of
+// BM_ClosedLoop's motor commands is recorded, then replayed into the plant from the state where
+// the recording started (restored at the start of every period), with the sensors read as the
+// tick reads them: the plant and its sensors follow the closed loop's trajectory bit for bit
+// (checked on the first period). BM_ClosedLoop minus this is the servo core's share (the tick
+// and the setpoint command).
+void BM_ClosedLoopReplay(benchmark::State& state) {
+  const jtf::closed_loop::RigConfig rig = jtf::closed_loop::default_rig_config();
+  const int rate = static_cast<int>(rig.servo.rate_Hz);
+  const std::vector<jtf::PositionSetpoint> setpoints = tracking_setpoints(rig, rate);
+  const std::unique_ptr<SimJoint> joint = make_tracking_joint(setpoints);
+  const jtf::sim::Plant start = joint->plant;
+  std::vector<float> commands;
+  std::vector<std::int64_t> encoder_counts;
+  for (const jtf::PositionSetpoint& sp : setpoints) {
+    jtf::servo_set_position(joint->servo, sp);
+    joint->tick();
+    commands.push_back(joint->motor.last_command_Nm);
+    encoder_counts.push_back(joint->servo.encoder_counts);
+  }
+  const double dt = 1.0 / rate;
+  const jtf::sim::Plant end = joint->plant;
+  joint->plant = start;
+  bool same = true;
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    same = same && joint->encoder.read_counts() == encoder_counts[k];
+    joint->motor.command_torque(commands[k]);
+    joint->plant.advance(dt);
+  }
+  same = same && joint->plant.theta_rotor_rad() == end.theta_rotor_rad() &&
+         joint->plant.omega_rotor_rad_s() == end.omega_rotor_rad_s() &&
+         joint->plant.theta_load_rad() == end.theta_load_rad() &&
+         joint->plant.omega_load_rad_s() == end.omega_load_rad_s();
+  if (!same) {
+    state.SkipWithError("the replay left the closed loop's trajectory");
+    return;
+  }
+  joint->plant = start;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const jtf::TickInputs in{joint->bridge_adc.read_counts(),
+                             joint->bridge_adc.conversion_sequence(), joint->encoder.read_counts(),
+                             joint->encoder.reading_failed(), joint->motor.status()};
+    benchmark::DoNotOptimize(in);
+    joint->motor.command_torque(commands[k]);
+    joint->plant.advance(dt);
+    if (++k == commands.size()) {
+      k = 0;
+      joint->plant = start;
+    }
+  }
+  state.counters["realtime_x"] =
+      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoopReplay);
 
 // The same joint holding theta_d = 0.5 rad against gravity (a joint at rest: an identification
 // run's quiet start, an arm holding a pose), after 2 s of settling, so that what a resting
