@@ -10,6 +10,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "common/constants.hpp"
 #include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
 #include "tools/design_q/weighted_norm.hpp"
@@ -213,7 +214,7 @@ TEST(DesignQ, CommandWritesQYamlOnlyForAGoodSpec) {
 // relative; tolerance 1e-4), and the peak is the node's own q_peak_gain of the cascade.
 TEST(DesignQ, ReportsTheRealisedQAgainstTheContinuousOne) {
   const QDesign& d = reference_design();
-  EXPECT_NEAR(d.nyquist_rad_s, 3.14159265358979 * 1e4, 1e-9);
+  EXPECT_NEAR(d.nyquist_rad_s, jtf::kPi * 1e4, 1e-9);
   EXPECT_LT(d.fastest_pole_rad_s, 200.0);
   EXPECT_EQ(d.peak_gain_realised, q_peak_gain(d.sos, 10000.0f));
   EXPECT_NEAR(d.peak_gain_realised, d.peak_gain_continuous, 1e-4 * d.peak_gain_continuous);

@@ -6,6 +6,7 @@
 
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
+#include "common/constants.hpp"
 
 namespace {
 
@@ -119,8 +120,8 @@ TEST(Sensitivity, FrequenciesAreBoundedByTheRunLengthAndNyquist) {
   // 5 periods of the lowest frequency fit in 3600 s: 10 pi / 3600 = 0.00873 rad/s.
   EXPECT_NO_THROW(check_sensitivity_freqs({0.0088}, 0.0, rate));
   EXPECT_THROW(check_sensitivity_freqs({0.0087}, 0.0, rate), ConfigError);
-  EXPECT_NEAR(sensitivity_dwell_s(0.0088, 0.0), 5.0 * 2.0 * 3.14159265358979 / 0.0088, 1e-6);
-  EXPECT_NEAR(sensitivity_dwell_s(10.0, 0.0), 8.0 + 2.0 * 3.14159265358979 / 10.0 * 7.0, 1e-9);
+  EXPECT_NEAR(sensitivity_dwell_s(0.0088, 0.0), 5.0 * 2.0 * jtf::kPi / 0.0088, 1e-6);
+  EXPECT_NEAR(sensitivity_dwell_s(10.0, 0.0), 8.0 + 2.0 * jtf::kPi / 10.0 * 7.0, 1e-9);
   // The total: 400 dwells of 31.4 s each at 1 rad/s.
   EXPECT_THROW(check_sensitivity_freqs(std::vector<double>(400, 1.0), 0.0, rate), ConfigError);
   ExperimentOptions o;

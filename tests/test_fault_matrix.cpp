@@ -16,6 +16,7 @@
 
 #include "closed_loop/rig_config.hpp"
 #include "closed_loop/sim_joint.hpp"
+#include "common/constants.hpp"
 #include "firmware/can/joint_node.hpp"
 #include "firmware/can/protocol.hpp"
 #include "firmware/faults.hpp"
@@ -99,7 +100,7 @@ std::int32_t rail_counts(const Rig& r, int sign) {
   return sign > 0 ? half - 1 : -half;
 }
 std::int64_t counts_for_rad(const Rig& r, double rad) {
-  return static_cast<std::int64_t>(rad / (2.0 * 3.141592653589793) *
+  return static_cast<std::int64_t>(rad / (2.0 * kPi) *
                                    static_cast<double>(r.config.servo.encoder.counts_per_rev));
 }
 

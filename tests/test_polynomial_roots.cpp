@@ -5,6 +5,7 @@
 // method in double gets, so there the test checks the product of the factors instead: the QR
 // iteration is backward stable, the factors are exact for coefficients within a few n eps of
 // the given ones (1e-12 relative: ~500x the 8 eps of an eighth-order polynomial).
+#include "common/constants.hpp"
 #include "firmware/polynomial_roots.hpp"
 
 #include <gtest/gtest.h>
@@ -65,7 +66,7 @@ TEST(PolynomialRoots, SimpleRealRootsToFewUlps) {
 
 TEST(PolynomialRoots, ComplexPairsAndRealRootsMixed) {
   // The actuator's resonance (wn 300 rad/s, zeta 0.2), a slow pair, three real roots.
-  const Complex p1 = std::polar(300.0, 3.14159265358979 - std::acos(0.2));
+  const Complex p1 = std::polar(300.0, kPi - std::acos(0.2));
   const Complex p2(-20.0, 35.0);
   const PolynomialRoots roots = solve(from_roots({-5.0, -700.0, -9000.0}, {p1, p2}));
   ASSERT_EQ(roots.pair_count, 2);
@@ -90,8 +91,7 @@ TEST(PolynomialRoots, PurelyImaginaryPairOfANotch) {
 TEST(PolynomialRoots, EighthOrderButterworthIsFourPairs) {
   std::vector<Complex> pairs;
   const double wc = 2000.0;
-  for (int k = 0; k < 4; ++k)
-    pairs.push_back(std::polar(wc, 3.14159265358979 * (0.5 + (2.0 * k + 1.0) / 16.0)));
+  for (int k = 0; k < 4; ++k) pairs.push_back(std::polar(wc, kPi * (0.5 + (2.0 * k + 1.0) / 16.0)));
   const PolynomialRoots roots = solve(from_roots({}, pairs));
   ASSERT_EQ(roots.pair_count, 4);
   EXPECT_EQ(roots.real_count, 0);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/constants.hpp"
 #include "tests/firmware_fakes.hpp"
 
 namespace {
@@ -52,7 +53,7 @@ TEST(TorqueSensor, AutozeroWaitsForTheRotorToRest) {
   Rig rig;
   rig.adc.counts = 100;
   const std::int64_t counts_per_tick = static_cast<std::int64_t>(
-      0.1 / rig.servo.config.rate_Hz / (2.0 * 3.141592653589793) *
+      0.1 / rig.servo.config.rate_Hz / (2.0 * kPi) *
       static_cast<double>(rig.servo.config.encoder.counts_per_rev));  // 0.1 rad/s
   for (int i = 0; i < 3 * rig.servo.config.sensor.autozero_samples; ++i) {
     rig.encoder.counts += counts_per_tick;
