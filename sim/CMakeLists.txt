@@ -13,6 +13,16 @@ target_link_libraries(jtf_sim PUBLIC Eigen3::Eigen PRIVATE jtf_host_flags)
 # vectorises the batch (element-wise, so the same bits), and -fno-math-errno lets sqrt be the
 # instruction (no errno to set; the same value).
 target_compile_options(jtf_sim PRIVATE -O3 -fno-math-errno)
+# The step's 4-double loads are memcpy's (plant.cpp load4). GCC's generic tuning expands a
+# 32-byte memcpy as two 16-byte moves; in code built for AVX throughout (-march=x86-64-v3 or
+# native) they went through the stack and back as one 32-byte load, a store-forwarding stall
+# on every load: the step took 118 ns instead of 20. Moves of 32 bytes where AVX is enabled
+# avoid it; the default build's code is the same instruction for instruction (its AVX2 clone
+# already loaded whole vectors).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  target_compile_options(jtf_sim PRIVATE -mmove-max=256 -mstore-max=256)
+endif()
 
 # The n-joint arm (sim/arm/): the rotors of eqs. 5-9 on the links of orocos-kdl (eq. 20).
 find_package(orocos_kdl REQUIRED)
