@@ -21,7 +21,8 @@ struct Score {
   std::uint64_t n = 0;
   void add(double error, double link_error, double tau_joint) {
     sum_e2 += error * error;
-    max_e = std::fmax(max_e, std::fabs(error));
+    const double abs_error = std::fabs(error);
+    if (abs_error > max_e) max_e = abs_error;  // fmax without its libm call (NaN: max_e kept)
     sum_link_e2 += link_error * link_error;
     sum_tau2 += tau_joint * tau_joint;
     ++n;
@@ -34,9 +35,9 @@ struct Score {
   }
 };
 
-// Records the trace at <= 1 kHz.
+// Records the trace at <= 1 kHz: every `every`-th tick, the first included.
 struct Recorder {
-  int every = 1, count = 0;
+  int every = 1, until_next = 0;  // ticks until the next record (a countdown: no division a tick)
   explicit Recorder(float rate_Hz) : every(std::max(1, static_cast<int>(rate_Hz / 1000.0f))) {}
   // Room for the next `ticks` ticks' records at once (a 200 s run keeps 200,000: grown one by
   // one they were copied again and again).
@@ -44,7 +45,8 @@ struct Recorder {
     r.trace.reserve(r.trace.size() + static_cast<std::size_t>(ticks / every + 1));
   }
   void add(ExperimentResult& r, const SimJoint& j, double theta_ref) {
-    if (count++ % every != 0) return;
+    if (until_next-- != 0) return;
+    until_next = every - 1;
     r.trace.push_back({j.time_s(), theta_ref, static_cast<double>(j.servo.theta_rad),
                        j.plant.theta_load_rad(), static_cast<double>(j.servo.sensor.tau_joint_Nm),
                        static_cast<double>(j.servo.tau_motor_cmd_Nm),
