@@ -107,13 +107,16 @@ float servo_tick_on(Servo& servo, const TickInputs& in);
 // servo_tick_on() and commands the motor. Devices of any type with the HAL's read_counts() and
 // command_torque() (hal/): called through the interfaces for a hal::ServoHal, directly (and
 // inlined) for a backend's final device classes.
+// What a tick reads from its devices, in the order it reads them. (A braced list evaluates its
+// elements in order: the counts, then the sequence of the conversion just read.)
+template <class Adc, class Encoder, class Motor>
+TickInputs read_tick_inputs(Adc& bridge_adc, Encoder& encoder, const Motor& motor) {
+  return TickInputs{bridge_adc.read_counts(), bridge_adc.conversion_sequence(),
+                    encoder.read_counts(), encoder.reading_failed(), motor.status()};
+}
 template <class Adc, class Encoder, class Motor>
 void servo_tick(Servo& servo, Adc& bridge_adc, Encoder& encoder, Motor& motor) {
-  // (A braced list evaluates its elements in order: the counts, then the sequence of the
-  // conversion just read.)
-  const TickInputs in{bridge_adc.read_counts(), bridge_adc.conversion_sequence(),
-                      encoder.read_counts(), encoder.reading_failed(), motor.status()};
-  motor.command_torque(servo_tick_on(servo, in));
+  motor.command_torque(servo_tick_on(servo, read_tick_inputs(bridge_adc, encoder, motor)));
 }
 inline void servo_tick(Servo& servo, hal::ServoHal& hal) {
   servo_tick(servo, hal.bridge_adc, hal.encoder, hal.motor);

@@ -163,9 +163,8 @@ void BM_ClosedLoopReplay(benchmark::State& state) {
   joint->plant = start;
   std::size_t k = 0;
   for (auto _ : state) {
-    const jtf::TickInputs in{joint->bridge_adc.read_counts(),
-                             joint->bridge_adc.conversion_sequence(), joint->encoder.read_counts(),
-                             joint->encoder.reading_failed(), joint->motor.status()};
+    const jtf::TickInputs in =
+        jtf::read_tick_inputs(joint->bridge_adc, joint->encoder, joint->motor);
     benchmark::DoNotOptimize(in);
     joint->motor.command_torque(commands[k]);
     joint->plant.advance(dt);
