@@ -55,20 +55,30 @@ grep -q "warning: --drive" "$work/jointd.log" && fail "the drive did not stop at
 wait_for 10 grep -q " 000#0201$" "$work/drive.log" || fail "no NMT stop (000#0201) at the exit"
 sleep 0.5  # candump's last lines (a PDO after the stop would be there by now)
 # The drive bus as a whole: one boot-up (after the NMT reset), the master's heartbeat (node 127,
-# every 10 ms), and at the exit shutdown (0x06) then NMT stop, after which the drive answers the
-# last SYNC (TPDO1 showing ready to switch on, 0x0231) and sends no PDO any more.
+# every 10 ms), and at the exit shutdown (0x06) + SYNC then NMT stop, after which the drive
+# answers the SYNCs it had not yet taken in (the last TPDO1 showing ready to switch on, 0x0231)
+# and sends no PDO any more. The frames reach the drive's socket through the kernel, so in a
+# loaded guest the cyclic SYNCs of the master's last ticks can still be on their way too: up to
+# two PDOs (TPDO1, TPDO2) for each SYNC on the bus after the last TPDO1 before the stop.
 boot_ups=$(grep -c " 701#00$" "$work/drive.log" || true)
 [[ $boot_ups == 1 ]] || fail "$boot_ups boot-ups of the drive (one expected)"
 grep -q " 77F#05$" "$work/drive.log" || fail "no heartbeat of the master (0x77F)"
 [[ $(last_controlword) == 0600 ]] || fail "the last RPDO was not shutdown (0x06): $(last_controlword)"
 after_stop=$(sed -n '/ 000#0201$/,$p' "$work/drive.log")
+pending=$(sed -n '1,/ 000#0201$/p' "$work/drive.log" | awk '/ 181#/ { n = 0 } / 080#/ { n++ } END { print n + 0 }')
 pdos=$(grep -cE " (181|281)#" <<< "$after_stop" || true)
-((pdos <= 2)) || fail "$pdos PDOs of the drive after NMT stop"
+((pending >= 1)) || fail "no SYNC with the shutdown before NMT stop"
+if ((pdos > 2 * pending)); then
+  echo "--- the drive bus around NMT stop" >&2
+  grep -n -B12 " 000#0201$" "$work/drive.log" | tail -13 >&2
+  head -20 <<< "$after_stop" >&2
+  fail "$pdos PDOs of the drive after NMT stop ($pending SYNCs unanswered before it)"
+fi
 if ((pdos > 0)); then
   grep -qE " 181#3102" <<< "$after_stop" || fail "the drive's last TPDO1 does not show ready to switch on"
 fi
 grep -qE " (201|080|77F)#" <<< "$after_stop" && fail "the master sent after NMT stop"
-echo "ok: one boot-up, the master's heartbeat, shutdown then NMT stop at the exit, no PDO after it"
+echo "ok: one boot-up, the master's heartbeat, shutdown then NMT stop at the exit, then only the answers to the SYNCs before it ($pending SYNC(s), $pdos PDOs)"
 # tshark's CANopen dissector (Decode As: CAN next level = CANopen) takes the drive bus's frames
 # without an expert warning or error (a malformed frame is one): the bring-up and the exit (the
 # first and last 3000 frames: every kind of frame the bus carries; the whole log is too slow to
