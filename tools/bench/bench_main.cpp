@@ -55,24 +55,29 @@ void BM_ServoTick(benchmark::State& state) {
 }
 BENCHMARK(BM_ServoTick);
 
+// realtime_x: simulated seconds per wall-clock second, for benchmarks that advance time by dt
+// per iteration.
+void report_realtime(benchmark::State& state, double dt) {
+  state.counters["realtime_x"] =
+      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_SimStep(benchmark::State& state) {
   const std::unique_ptr<SimJoint> joint = make_running_joint();
   for (auto _ : state) {
     joint->plant.advance(1.0e-4);
     benchmark::DoNotOptimize(joint->plant.theta_rotor_rad());
   }
-  state.counters["x_realtime"] = benchmark::Counter(
-      1.0e-4 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report_realtime(state, 1.0e-4);
 }
 BENCHMARK(BM_SimStep);
 
 // A closed-loop run's end: an error if the joint faulted (the figure would time the safe
-// reaction), items = ticks, realtime_x = simulated seconds per wall-clock second.
+// reaction), items = ticks, and realtime_x.
 void report_closed_loop(benchmark::State& state, const SimJoint& joint, double dt) {
   if (joint.servo.faults != 0) state.SkipWithError("the joint faulted");
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-  state.counters["realtime_x"] =
-      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report_realtime(state, dt);
 }
 
 // The closed loop's trajectory: theta_d = 0.5 sin(2 pi t) rad for one period at the servo rate,
@@ -173,8 +178,7 @@ void BM_ClosedLoopReplay(benchmark::State& state) {
       joint->plant = start;
     }
   }
-  state.counters["realtime_x"] =
-      benchmark::Counter(dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  report_realtime(state, dt);
 }
 BENCHMARK(BM_ClosedLoopReplay);
 
