@@ -14,12 +14,6 @@ add_library(jtf_closed_loop_cia402 STATIC
   cia402/sim_drive_sdo.cpp)
 target_link_libraries(jtf_closed_loop_cia402 PUBLIC jtf_cia402 jtf_closed_loop jtf_hal_loopback
                       PRIVATE jtf_host_flags)
-# The core is built without RTTI, so UBSan's vptr check (it reads the dynamic type's typeinfo)
-# cannot check calls on the core's polymorphic classes (loopback::Endpoint, Cia402Master):
-# the link fails on the missing typeinfo. Off for this library and what links it (the test).
-if(JTF_SANITIZE)
-  target_compile_options(jtf_closed_loop_cia402 PUBLIC -fno-sanitize=vptr)
-endif()
 
 add_library(jtf_closed_loop_linux STATIC linux/drive.cpp)
 target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_hal_linux

@@ -2,12 +2,15 @@ include(GoogleTest)
 
 # One GoogleTest executable per module, each test its own ctest entry, registered here by name:
 # a renamed or missing file is a configure error, never a suite that silently drops out.
-#   jtf_test(<name> LABEL unit|simulation LINK <libraries>...)
+#   jtf_test(<name> LABEL unit|simulation [SANITIZE] LINK <libraries>...)
 # Labels: unit (one module, fast: `ctest -L unit` is the quick loop), simulation (the servo
 # core closed around the simulated joint), socketcan (in a QEMU guest or on vcan), fuzz, realtime
-# (the loop runner against cyclictest), browser (jointctl scope in chromium headless).
+# (the loop runner against cyclictest), browser (jointctl scope in chromium headless), sanitize
+# (what CI runs under ASan + UBSan in build/host-asan: every unit test, and the simulation tests
+# marked SANITIZE; the target sanitize_suite builds exactly what they need).
+add_custom_target(sanitize_suite)
 function(jtf_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "LINK")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "SANITIZE" "LABEL" "LINK")
   if(NOT arg_LABEL MATCHES "^(unit|simulation)$")
     message(FATAL_ERROR "jtf_test(${name}): LABEL unit or simulation, got '${arg_LABEL}'")
   endif()
@@ -15,6 +18,17 @@ function(jtf_test name)
   target_link_libraries(${name} PRIVATE ${arg_LINK} jtf_host_flags GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE JTF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${arg_LABEL})
+  if(arg_LABEL STREQUAL "unit" OR arg_SANITIZE)
+    # The discovered tests (their names in ${name}_TESTS once ctest reads the discovery's file)
+    # get the second label sanitize from a file ctest reads after it: a list passed through
+    # gtest_discover_tests' PROPERTIES loses its separator.
+    set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_sanitize_label.cmake)
+    file(WRITE ${script} "foreach(test IN LISTS ${name}_TESTS)\n"
+                         "  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"${arg_LABEL};sanitize\")\n"
+                         "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+    add_dependencies(sanitize_suite ${name})
+  endif()
 endfunction()
 
 # firmware/: the servo core on fake devices (tests/firmware_fakes.hpp).
@@ -66,7 +80,8 @@ add_test(NAME cli_rejects_bad_input
   COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DJOINTD=$<TARGET_FILE:jointd>
           -DSRC=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
-set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS unit)
+set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS "unit;sanitize")
+add_dependencies(sanitize_suite jtf jointd)
 
 # jtf_bench's benchmarks run through without an error (a faulted joint, a replay that left the
 # closed loop's trajectory): briefly, timing nothing (the figures come from tools/run.sh bench).
@@ -80,7 +95,7 @@ add_test(NAME layers_include_directions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/chec
 add_test(NAME layers_checker_rejects_upward_includes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_selftest.sh)
 set_tests_properties(layers_include_directions layers_checker_rejects_upward_includes
-  PROPERTIES LABELS unit)
+  PROPERTIES LABELS "unit;sanitize")
 
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
@@ -116,7 +131,7 @@ jtf_test(test_tick_timer LABEL unit LINK jtf_stm32f405_drivers)
 jtf_test(test_pil LABEL simulation LINK jtf_pil_scenario jtf_sim)
 
 # The fault matrix (firmware/faults.hpp): every fault injected through the sim backend.
-jtf_test(test_fault_matrix LABEL simulation LINK jtf_closed_loop jtf_can jtf_hal_loopback)
+jtf_test(test_fault_matrix LABEL simulation SANITIZE LINK jtf_closed_loop jtf_can jtf_hal_loopback)
 jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
@@ -137,3 +152,9 @@ add_test(NAME browser_demo
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_demo.py --jtf $<TARGET_FILE:jtf>
           --out ${CMAKE_CURRENT_BINARY_DIR}/browser_demo_out --screenshot ${CMAKE_BINARY_DIR}/demo.png)
 set_tests_properties(browser_demo PROPERTIES LABELS browser TIMEOUT 300)
+
+# The sanitizers are live (sanitizer build only): deliberate defects end in their reports.
+if(JTF_SANITIZE)
+  add_subdirectory(sanitizer)
+  add_dependencies(sanitize_suite sanitizer_canary)
+endif()

@@ -15,15 +15,29 @@
 #include "sim/random.hpp"
 #include "tests/arm_random.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
-// Every allocation of the process passes here (operator new and Eigen call malloc).
-extern "C" void* __libc_malloc(std::size_t size);
+// Every allocation of the process is counted while g_counting is set (operator new and Eigen
+// call malloc). Without a sanitizer, malloc itself is replaced here; under AddressSanitizer
+// malloc is the sanitizer's (replacing it would bypass its checks), so its allocator's hook
+// counts instead: the same allocations, seen from inside the sanitizer.
 static bool g_counting = false;
 static int g_mallocs = 0;
+#if defined(__SANITIZE_ADDRESS__)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+static void count_malloc(const volatile void*, std::size_t) {
+  if (g_counting) ++g_mallocs;
+}
+static void ignore_free(const volatile void*) {}
+static const bool g_hook_installed =
+    __sanitizer_install_malloc_and_free_hooks(count_malloc, ignore_free) > 0;
+#else
+extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* malloc(std::size_t size) {
   if (g_counting) ++g_mallocs;
   return __libc_malloc(size);
 }
+static const bool g_hook_installed = true;
 #endif
 
 namespace {
@@ -116,12 +130,11 @@ TEST(ArmControl, ProjectionKeepsAlphaHatWithinItsBound) {
 }
 
 // The control step allocates nothing (Eigen with fixed maximum sizes): malloc is counted around
-// one step of each controller (the build defines NDEBUG, so Eigen's own EIGEN_RUNTIME_NO_MALLOC
-// assertion is off; the counter is checked to see a dynamic vector's allocation first).
+// one step of each controller (Eigen's own EIGEN_RUNTIME_NO_MALLOC assertion is off where the
+// build defines NDEBUG; the counter is checked to see a dynamic vector's allocation first). It
+// runs under the sanitizers too (tools/run.sh asan), counting through the sanitizer's hook.
 TEST(ArmControl, AControlStepAllocatesNothing) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "malloc is the sanitizer's";
-#else
+  ASSERT_TRUE(g_hook_installed) << "the sanitizer's allocator took no malloc hook";
   const RotorModel m = model_of(seven_joint_arm());
   AdaptiveJtf adaptive(m, AdaptiveGains{}, rotor_parameters(m, Vec::Ones(7), Vec::Zero(7)));
   const ArmReference r{Vec::Constant(7, 0.1), Vec::Constant(7, 0.2), Vec::Constant(7, 0.3)};
@@ -147,7 +160,6 @@ TEST(ArmControl, AControlStepAllocatesNothing) {
   EXPECT_EQ(g_mallocs, 0);
   EXPECT_TRUE(a.allFinite() && b.allFinite() && c.allFinite() && d.allFinite() &&
               dynamic.allFinite());
-#endif
 }
 
 }  // namespace

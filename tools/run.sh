@@ -2,9 +2,10 @@
 # The project's two commands:
 #   tools/run.sh demo   run the chapter's experiments on the simulated joint, print a table,
 #                       write CSVs and SVG plots under out/
-#   tools/run.sh test   build and run every test (ctest): the host suites, the board image's
-#                       checks, processor-in-the-loop in QEMU, the fuzz targets briefly, then the
-#                       lint; non-zero exit on any failure
+#   tools/run.sh test   build and run every test (ctest): the host suites, the unit tests and the
+#                       fault matrix again under ASan + UBSan (build/host-asan), the board
+#                       image's checks, processor-in-the-loop in QEMU, the fuzz targets briefly,
+#                       then the lint; non-zero exit on any failure
 # Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
 #       fuzz [seconds] (each libFuzzer target for longer, default 120 s) |
 #       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh) |
@@ -53,6 +54,14 @@ build() {
   cmake --build --preset "$preset" -j "$(nproc)"
 }
 
+# The tests labelled sanitize (every unit test and the fault matrix: tests/CMakeLists.txt) under
+# ASan + UBSan, in their own build folder, building only the targets they need.
+sanitize_suite() {
+  cmake --preset host-asan >/dev/null
+  cmake --build --preset host-asan -j "$(nproc)" --target sanitize_suite
+  ctest --preset host-asan -L sanitize -j "$(nproc)"
+}
+
 cmd=${1:-test}
 case "$cmd" in
   build) install_missing; build "${2:-host}" ;;
@@ -60,6 +69,7 @@ case "$cmd" in
     install_missing
     build host
     ctest --preset host -j "$(nproc)"
+    sanitize_suite
     build board
     ctest --preset board
     build pil

@@ -1,7 +1,3 @@
 # In-process CAN bus for frame-level tests (portable: no heap, no exceptions).
 add_library(jtf_hal_loopback STATIC loopback_bus.cpp)
 target_link_libraries(jtf_hal_loopback PUBLIC jtf_hal PRIVATE jtf_core_flags)
-# Built without RTTI (core flags): host code under UBSan must not check its vptrs.
-if(JTF_SANITIZE)
-  target_compile_options(jtf_hal_loopback INTERFACE -fno-sanitize=vptr)
-endif()

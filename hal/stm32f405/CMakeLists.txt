@@ -21,10 +21,3 @@ add_library(jtf_stm32f405_drivers STATIC clock.cpp ads131m02.cpp as5047p.cpp iwd
                                          tick_timer.cpp)
 target_link_libraries(jtf_stm32f405_drivers PUBLIC jtf_hal jtf_stm32f405_registers
                       PRIVATE jtf_core_flags)
-
-# Built without RTTI (core flags): host code under UBSan must not check their vptrs.
-if(JTF_SANITIZE)
-  foreach(driver jtf_stm32f405_flash jtf_stm32f405_bxcan jtf_stm32f405_drivers)
-    target_compile_options(${driver} INTERFACE -fno-sanitize=vptr)
-  endforeach()
-endif()
