@@ -6,21 +6,40 @@
 #pragma once
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hal/can.hpp"
 
 namespace jtf::can {
 
+// The bounds of a replayed log. A 600 s log of 3 joints at 1 kHz telemetry (5.5 M frames) is
+// about 230 MB: the file bound keeps it, the frame bound (32 bytes each in memory) follows.
+inline constexpr std::uintmax_t kMaxReplayBytes = std::uintmax_t{256} << 20;  // 256 MiB
+inline constexpr std::size_t kMaxReplayFrames = std::size_t{8} << 20;         // 8 Mi frames
+inline constexpr std::size_t kMaxReplayLineBytes = 256;  // candump -l writes ~45 per frame
+// The recorded span (last frame's time - first's) a paced replay would wait through.
+inline constexpr double kMaxReplaySpan_s = 24.0 * 3600.0;
+// candump -l's time is seconds since the epoch: below 1e10 s (the year 2286) in nanoseconds
+// fits a uint64_t.
+inline constexpr double kMaxReplayTime_s = 1e10;
+
 struct ReplayLog {
-  std::vector<hal::CanFrame> frames;  // timestamp_ns: recorded time
-  std::size_t skipped_lines = 0;      // blank, comments, or not a frame
+  std::vector<hal::CanFrame> frames;  // timestamp_ns: recorded time, in the log's order
+  std::size_t skipped_lines = 0;      // lines that do not start with '(': blank, comments, ...
 };
 
-// Reads a candump -l log; jtf::InputError naming the file when it cannot be read or holds no
-// timestamped frame.
+// Reads a candump -l log. Throws jtf::InputError naming the file (and the line) for: a missing
+// file, one that is not a regular file (a device, a FIFO) or larger than kMaxReplayBytes, a line
+// starting with '(' that is not a frame "(seconds) iface id#data" (a time stamp that is not
+// plain decimal seconds below kMaxReplayTime_s, an id that is not 3 hex digits up to 7FF or 8 up
+// to 1FFFFFFF, data that is not 0 to 8 hex bytes or R), a frame earlier than the one before it,
+// a span above kMaxReplaySpan_s, more than kMaxReplayFrames frames, or no frame at all.
 ReplayLog read_replay_log(const std::string& path);
+// The same from the text of a log (the fuzz target); `path` names it in errors.
+ReplayLog parse_replay_log(std::string_view text, const std::string& path);
 
 class ReplayBus final : public hal::CanBus {
  public:
