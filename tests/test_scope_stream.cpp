@@ -1,6 +1,8 @@
 // jointctl scope's pieces without a browser: the replay bus (tools/jointctl/replay_bus.hpp) and
 // the stream of events (tools/jointctl/scope_stream.hpp). The page itself: browser_scope.py.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -77,6 +79,103 @@ TEST(ReplayBus, RejectsAFileWithoutFramesNamingTheOption) {
     EXPECT_NE(std::string(e.what()).find("--replay"), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_replay_log(::testing::TempDir() + "no_such_file.log"), InputError);
+}
+
+// The message of the InputError read_replay_log(path) throws, or "" when it reads the log.
+std::string replay_error(const std::string& path) {
+  try {
+    read_replay_log(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Devices and FIFOs are refused before anything is read: /dev/zero grew the memory until the
+// process was killed, /dev/urandom and a FIFO without a writer hung the reader.
+TEST(ReplayBus, RefusesAnythingButARegularFile) {
+  for (const char* device : {"/dev/zero", "/dev/urandom", "/dev/null"}) {
+    const std::string e = replay_error(device);
+    EXPECT_NE(e.find("is not a regular file"), std::string::npos) << device << ": " << e;
+  }
+  const std::string fifo = ::testing::TempDir() + "scope_fifo.log";
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string e = replay_error(fifo);  // returns at once: no writer is waited for
+  EXPECT_NE(e.find("is not a regular file"), std::string::npos) << e;
+  std::remove(fifo.c_str());
+}
+
+TEST(ReplayBus, RefusesAFileLargerThanTheBound) {
+  const std::string path = ::testing::TempDir() + "scope_big.log";
+  {
+    std::ofstream out(path);
+    out << "(1.000000) vcan0 081#\n";
+  }
+  ASSERT_EQ(truncate(path.c_str(), static_cast<off_t>(kMaxReplayBytes) + 1), 0);  // sparse
+  const std::string e = replay_error(path);
+  EXPECT_NE(e.find("is larger than"), std::string::npos) << e;
+  std::remove(path.c_str());
+}
+
+// Each bad frame line is an error naming the file, the line and what is wrong: ids that do not
+// fit their format (a standard id above 7FF, a negative one) were taken as frames, and a time
+// stamp far in the future stalled a paced replay for good.
+TEST(ReplayBus, RefusesBadIdsTimeStampsAndDataNamingTheLine) {
+  const struct {
+    const char* line;
+    const char* why;
+  } cases[] = {
+      {"(1.000000) vcan0 800#", "id '800' is above 7FF"},
+      {"(1.000000) vcan0 -1#", "id '-1' is not 3 (standard) or 8 (extended) hex digits"},
+      {"(1.000000) vcan0 -7FF#", "is not 3 (standard) or 8 (extended) hex digits"},
+      {"(1.000000) vcan0 20000000#", "id '20000000' is above 1FFFFFFF"},
+      {"(1.000000) vcan0 0x1#", "hex digits"},
+      {"(1e18) vcan0 081#", "time stamp '(1e18)' is not (seconds) in decimal"},
+      {"(-1.000000) vcan0 081#", "time stamp '(-1.000000)'"},
+      {"(nan) vcan0 081#", "time stamp '(nan)'"},
+      {"(99999999999.000000) vcan0 081#", "below 10000000000 s"},
+      {"(1.000000) vcan0 081#001", "data '001' is not 0 to 8 bytes in hex"},
+      {"(1.000000) vcan0 081#001122334455667788", "is not 0 to 8 bytes"},
+      {"(1.000000) vcan0 081#R9", "is not R or R0 .. R8"},
+      {"(1.000000) vcan0", "not a candump -l frame"},
+  };
+  for (const auto& c : cases) {
+    const std::string path =
+        write_file("scope_bad.log", std::string("(0.500000) vcan0 081#\n") + c.line + "\n");
+    const std::string e = replay_error(path);
+    EXPECT_NE(e.find(path + ":2: "), std::string::npos) << c.line << ": " << e;
+    EXPECT_NE(e.find(c.why), std::string::npos) << c.line << ": " << e;
+  }
+}
+
+TEST(ReplayBus, RefusesTimeGoingBackOrASpanAboveTheBound) {
+  std::string e = replay_error(write_file("scope_back.log",
+                                          "(5.000000) vcan0 081#\n"
+                                          "(4.000000) vcan0 081#\n"));
+  EXPECT_NE(e.find(":2: time 4.000000000 s is before the previous frame's 5.000000000 s"),
+            std::string::npos)
+      << e;
+  e = replay_error(write_file("scope_span.log",
+                              "(5.000000) vcan0 081#\n"
+                              "(86405.000000001) vcan0 081#\n"));
+  EXPECT_NE(e.find(":2: time 86405.000000001 s is more than 86400 s after"), std::string::npos)
+      << e;
+  // The longest span and the largest time stamp that are kept, exactly.
+  ReplayLog log =
+      parse_replay_log("(9999900000.5) vcan0 1FFFFFFF#R8\n(9999986400.5) vcan0 7FF#0102\n", "x");
+  ASSERT_EQ(log.frames.size(), 2u);
+  EXPECT_EQ(log.frames[1].timestamp_ns, 9'999'986'400'500'000'000u);
+  EXPECT_TRUE(log.frames[0].extended && log.frames[0].rtr);
+  EXPECT_EQ(log.frames[0].dlc, 8);
+  EXPECT_EQ(log.frames[1].id, 0x7FFu);
+  EXPECT_FALSE(log.frames[1].extended);
+}
+
+TEST(ReplayBus, RefusesALongLine) {
+  const std::string e = replay_error(
+      write_file("scope_long.log", "(1.000000) vcan0 081#" + std::string(300, ' ') + "\n"));
+  EXPECT_NE(e.find(":1: longer than 256 bytes"), std::string::npos) << e;
 }
 
 TEST(ReplayBus, KeepsTheRecordedPaceOrGoesAsFastAsPossible) {
@@ -183,6 +282,19 @@ TEST(ScopeHub, EveryReaderGetsEveryEventAndALaggardIsToldWhatItLost) {
   EXPECT_EQ(hub.lost(), 1u);
   hub.close();
   EXPECT_TRUE(hub.closed());
+}
+
+// Each /events stream holds one of the server's threads: past the bound a reader is refused
+// (the server answers 503), and one that leaves frees its place.
+TEST(ScopeHub, BoundsTheReadersStreamingAtOnce) {
+  ScopeHub hub;
+  EXPECT_TRUE(hub.try_join(2));
+  EXPECT_TRUE(hub.try_join(2));
+  EXPECT_FALSE(hub.try_join(2));
+  EXPECT_EQ(hub.active_readers(), 2);
+  hub.left();
+  EXPECT_TRUE(hub.try_join(2));
+  EXPECT_EQ(hub.readers(), 3);  // ever joined: a replay starts with the first
 }
 
 }  // namespace

@@ -212,9 +212,22 @@ bool ScopeHub::closed() const {
   return closed_;
 }
 
-void ScopeHub::reader_joined() {
+bool ScopeHub::try_join(int max_active) {
   std::lock_guard lock(mutex_);
+  if (active_readers_ >= max_active) return false;
+  ++active_readers_;
   ++readers_;
+  return true;
+}
+
+void ScopeHub::left() {
+  std::lock_guard lock(mutex_);
+  if (active_readers_ > 0) --active_readers_;
+}
+
+int ScopeHub::active_readers() const {
+  std::lock_guard lock(mutex_);
+  return active_readers_;
 }
 
 int ScopeHub::readers() const {

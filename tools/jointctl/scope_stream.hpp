@@ -89,7 +89,11 @@ class ScopeHub {
   // What a reader that starts now needs first (the nodes' states), set by the publisher.
   void set_snapshot(std::string snapshot);
   std::string snapshot() const;
-  void reader_joined();
+  // A reader joins when fewer than `max_active` are streaming (false: it is refused) and
+  // leaves when its stream ends. readers(): how many ever joined (a replay waits for the first).
+  bool try_join(int max_active);
+  void left();
+  int active_readers() const;
   int readers() const;
   std::uint64_t lost() const;
 
@@ -102,6 +106,7 @@ class ScopeHub {
   std::size_t bytes_ = 0;
   std::uint64_t lost_ = 0;
   int readers_ = 0;
+  int active_readers_ = 0;
   bool closed_ = false;
 };
 
