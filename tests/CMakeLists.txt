@@ -122,6 +122,7 @@ jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
 jtf_test(test_scope_stream LABEL unit LINK jtf_scope)
 jtf_test(test_scope_actions LABEL unit LINK jtf_scope jtf_hal_loopback)
+jtf_test(test_scope_server LABEL unit LINK jtf_scope)
 jtf_test(test_json_text LABEL unit LINK jtf_tools_lib)
 
 # jointctl scope and out/index.html in a real browser (label browser): chromium headless via chromedriver

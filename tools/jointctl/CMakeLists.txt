@@ -9,7 +9,8 @@ else()
 endif()
 
 # jointctl scope's page is tools/jointctl/scope/; uPlot: JTF_UPLOT_DIR (tools/CMakeLists.txt).
-add_library(jtf_scope STATIC replay_bus.cpp scope_stream.cpp scope_actions.cpp scope_server.cpp)
+add_library(jtf_scope STATIC replay_bus.cpp scope_stream.cpp scope_actions.cpp scope_guard.cpp
+  scope_server.cpp)
 target_include_directories(jtf_scope PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_scope PUBLIC jtf_can_client PRIVATE jtf_tools_lib ${JTF_HTTPLIB} jtf_host_flags)
 

@@ -14,6 +14,7 @@
 #include "tools/can/bus_client.hpp"
 #include "tools/jointctl/replay_bus.hpp"
 #include "tools/jointctl/scope_actions.hpp"
+#include "tools/jointctl/scope_guard.hpp"
 #include "tools/jointctl/scope_stream.hpp"
 #include "tools/lib/json_text.hpp"
 
@@ -47,6 +48,48 @@ std::string result_json(const ScopeActionResult& r) {
          ",\"message\":" + tools::json_quoted(r.message) + "}";
 }
 
+std::optional<std::string> header(const httplib::Request& req, const char* name) {
+  if (!req.has_header(name)) return std::nullopt;
+  return req.get_header_value(name);
+}
+
+// scope_guard.hpp's checks before any handler (and before httplib reads a body): a refused
+// request gets its status and reason, and its connection is closed (its body is never read).
+void guard(httplib::Server& server, int port, const std::string& token) {
+  server.set_pre_routing_handler(
+      [port, token](const httplib::Request& req, httplib::Response& res) {
+        const ScopeRequest r{req.method,
+                             req.path,
+                             req.get_header_value("Host"),
+                             header(req, "Origin"),
+                             header(req, kScopeTokenHeader),
+                             header(req, "Content-Length"),
+                             header(req, "Transfer-Encoding")};
+        const std::optional<ScopeRefusal> refusal = check_scope_request(r, port, token);
+        if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+        res.status = refusal->status;
+        res.set_header("Connection", "close");
+        res.set_content("jointctl scope: " + refusal->message + "\n", "text/plain");
+        return httplib::Server::HandlerResponse::Handled;
+      });
+  // The bodies that pass are read with this bound too (Content-Length checked above).
+  server.set_payload_max_length(kMaxActionBodyBytes);
+  // One request per connection. httplib 0.11 keeps a connection open whatever the response
+  // says, and reads what follows a refused request (its unread body) as the next request line,
+  // into memory up to the first newline: a 200 MB body without one took 200 MB. Closed, the
+  // rest of the body is never read. It also frees an idle connection's thread at once.
+  server.set_keep_alive_max_count(1);
+  // Threads for the event streams and as many again for the page's requests and more: a full
+  // set of streams leaves /info, /action and the files their threads.
+  server.new_task_queue = [] { return new httplib::ThreadPool(kScopeHttpThreads); };
+  // The page is not to be framed by another site (a click on it there would be the user's), and
+  // the token in its URL is not sent on as a Referer.
+  server.set_default_headers({{"X-Frame-Options", "DENY"},
+                              {"Content-Security-Policy", "frame-ancestors 'none'"},
+                              {"X-Content-Type-Options", "nosniff"},
+                              {"Referrer-Policy", "no-referrer"}});
+}
+
 }  // namespace
 
 int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) {
@@ -58,8 +101,16 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
                 << " is missing (tools/run.sh build installs uPlot into build/web)\n";
       return 2;
     }
+  std::string token = options.token;
+  try {
+    if (token.empty()) token = make_scope_token();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
   ScopeHub hub;
   httplib::Server server;
+  guard(server, options.port, token);
   server.set_mount_point("/", options.page_dir);
   server.set_mount_point("/uplot", options.uplot_dir);
   const std::string info = info_json(options, replay != nullptr);
@@ -108,11 +159,19 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
       bool greeted = false;
     };
     auto reader = std::make_shared<Reader>();
+    if (!hub.try_join(kMaxEventReaders)) {  // each stream holds a thread while it is open
+      res.status = 503;
+      res.set_header("Retry-After", "5");
+      res.set_content("jointctl scope: " + std::to_string(kMaxEventReaders) +
+                          " pages are streaming /events already (the most at once): close one\n",
+                      "text/plain");
+      return;
+    }
     reader->cursor = replay ? hub.oldest() : hub.end();
     const std::string greeting = sse_event("info", info) + (replay ? "" : hub.snapshot());
-    hub.reader_joined();
     res.set_chunked_content_provider(
-        "text/event-stream", [&hub, reader, greeting](std::size_t, httplib::DataSink& sink) {
+        "text/event-stream",
+        [&hub, reader, greeting](std::size_t, httplib::DataSink& sink) {
           if (!reader->greeted) {  // the source, then (live) the nodes' states now
             reader->greeted = true;
             if (!sink.write(greeting.data(), greeting.size())) return false;
@@ -121,17 +180,22 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
           if (hub.closed()) return false;
           const std::string out = events.empty() ? std::string(": keep-alive\n\n") : events;
           return sink.write(out.data(), out.size());
-        });
+        },
+        [&hub](bool) { hub.left(); });  // the stream ended: its place is free
   });
   if (!server.bind_to_port("127.0.0.1", options.port)) {
     std::cerr << "error: --port: cannot listen on 127.0.0.1:" << options.port << "\n";
     return 2;
   }
   std::thread http([&] { server.listen_after_bind(); });
-  std::cerr << "jointctl scope: http://127.0.0.1:" << options.port << "/ (" << options.source << ")"
-            << std::endl;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // The URL with the token, as Jupyter prints it: the page takes the token from it.
+  std::cerr << "jointctl scope: http://127.0.0.1:" << options.port << "/?token=" << token << " ("
+            << options.source << ")" << std::endl;
+  if (options.stop == nullptr) {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+  }
+  const std::atomic<bool>& stop = options.stop ? *options.stop : g_stop;
 
   BusClient client(bus);
   ScopeStream stream(options.nodes);
@@ -140,7 +204,7 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
   auto last_publish = Clock::now();
   bool ended = false;
   std::uint64_t published_frames = 0;
-  while (!g_stop) {
+  while (!stop) {
     if (replay && hub.readers() == 0) {  // a replay waits for its page
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       continue;

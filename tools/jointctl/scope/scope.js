@@ -87,12 +87,20 @@ function controls(id, el) {
   }));
 }
 
+// The run's secret, from the URL jointctl scope printed (http://127.0.0.1:PORT/?token=...), as
+// Jupyter does: the server takes a POST only with it in the X-JTF-Token header (which a form of
+// another site cannot send) and with this page's Origin (docs/scope.md).
+const TOKEN = new URLSearchParams(window.location.search).get("token") || "";
+
 async function sendAction(node, command, name, value, resultEl, paramValueEl) {
   resultEl.textContent = "...";
   let r;
   try {
-    const res = await fetch("/action", { method: "POST", body: new URLSearchParams({ node, command, name, value }) });
-    r = await res.json();
+    const res = await fetch("/action", {
+      method: "POST", headers: { "X-JTF-Token": TOKEN }, body: new URLSearchParams({ node, command, name, value })
+    });
+    if (res.ok) r = await res.json();
+    else r = { ok: false, message: `refused by jointctl scope (${res.status}): ${(await res.text()).trim()}` };
   } catch (e) {
     r = { ok: false, message: `no answer from jointctl scope: ${e}` };
   }
@@ -235,7 +243,12 @@ fetch("/params").then(r => r.json()).then(params => {
 const events = new EventSource("/events");
 const connection = document.getElementById("connection");
 events.onopen = () => { connection.textContent = "streaming"; };
-events.onerror = () => { connection.textContent = state.counters.ended ? "replay done" : "disconnected (retrying)"; };
+events.onerror = () => {
+  // CLOSED: the server refused the stream (e.g. 503: the most pages are streaming already).
+  connection.textContent = state.counters.ended ? "replay done" :
+    events.readyState === EventSource.CLOSED ? "refused by jointctl scope (too many pages streaming? reload)" :
+      "disconnected (retrying)";
+};
 events.addEventListener("info", e => {
   const info = JSON.parse(e.data);
   document.getElementById("source").textContent = info.source;
