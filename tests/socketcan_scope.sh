@@ -8,7 +8,11 @@
 # servo's refusal to enable while faulted comes back in the node's words.
 source "$(dirname "$0")/socketcan_lib.sh"
 events_have() { grep -q "$1" "$work/events.txt"; }
-action() { curl -s --max-time 10 -X POST --data "node=1&$1" "http://127.0.0.1:$port/action"; }
+# As the page posts it: its Origin and the run's token (from the URL the scope announced).
+action() {
+  curl -s --max-time 10 -X POST -H "Origin: http://127.0.0.1:$port" -H "X-JTF-Token: $token" \
+    --data "node=1&$1" "http://127.0.0.1:$port/action"
+}
 
 candump -L vcan0 > "$work/robot.log" &
 pids+=($!)
@@ -21,11 +25,20 @@ port=$((20000 + RANDOM % 20000))
 "$bin/jointctl" --can vcan0 scope --nodes 1 --port "$port" > "$work/scope.log" 2>&1 &
 pids+=($!)
 wait_for 30 curl -s -o /dev/null "http://127.0.0.1:$port/info" || fail "scope did not listen: $(<"$work/scope.log")"
+token=$(grep -o 'token=[0-9a-f]*' "$work/scope.log" | head -1 | cut -d= -f2)
+[[ ${#token} == 48 ]] || fail "no token in the announced URL: $(<"$work/scope.log")"
 curl -sN "http://127.0.0.1:$port/events" > "$work/events.txt" &
 pids+=($!)
 wait_for 30 events_have '"node":1,"t":\[' || fail "no telemetry of node 1 on /events"
 wait_for 30 events_have '"mode":"disabled"' || fail "no status of node 1 on /events"
 echo "ok: /events streams node 1's telemetry and status"
+
+r=$(curl -s --max-time 10 -X POST -H "Origin: http://evil.example" --data "node=1&command=enable" \
+  "http://127.0.0.1:$port/action")
+[[ $r == *"Origin 'http://evil.example' is not"* ]] || fail "a post of another origin: $r"
+sleep 0.2
+grep -q '"enabled":true' "$work/events.txt" && fail "a post of another origin enabled the joint"
+echo "ok: a post of another origin is refused: $r"
 
 r=$(action "command=enable")
 [[ $r == *'"ok":true'* ]] || fail "enable: $r"
