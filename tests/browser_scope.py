@@ -19,6 +19,7 @@ import argparse
 import base64
 import json
 import os
+import re
 import shutil
 import socket
 import struct
@@ -90,7 +91,7 @@ def http(method, url, body=None):
 class Browser:
     """chromium headless through chromedriver."""
 
-    def __init__(self):
+    def __init__(self, extra_args=()):
         self.port = free_port()
         self.driver = subprocess.Popen(["chromedriver", f"--port={self.port}"],
                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -101,7 +102,10 @@ class Browser:
         caps = {"capabilities": {"alwaysMatch": {"goog:chromeOptions": {
             "binary": "/usr/bin/chromium",
             "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1500,1100",
-                     "--enable-precise-memory-info", f"--user-data-dir={self.profile}"]}}}}
+                     "--disable-quic", "--no-first-run", "--disable-background-networking",
+                     "--disable-component-update", "--disable-sync",
+                     "--enable-precise-memory-info", f"--user-data-dir={self.profile}",
+                     *extra_args]}}}}
         self.session = http("POST", self.base + "/session", caps)["sessionId"]
         self.url = f"{self.base}/session/{self.session}"
 
@@ -173,6 +177,19 @@ def not_blank(png, box):
     return len(colours), coloured
 
 
+def announced_url(server, timeout_s=10.0):
+    """The URL jointctl scope announces on stderr (http://127.0.0.1:PORT/?token=...)."""
+    end = time.time() + timeout_s
+    while time.time() < end:
+        line = server.stderr.readline()
+        if not line:
+            break
+        match = re.search(r"(http://127\.0\.0\.1:\d+/\?token=[0-9a-f]+)", line)
+        if match:
+            return match.group(1)
+    raise RuntimeError("jointctl scope announced no URL with a token")
+
+
 def play(args, browser, fast, timeout_s, then=None):
     """Serves the log, opens the page, waits for the end, calls then() while the server still
     runs; (counters, seconds, page text)."""
@@ -186,8 +203,9 @@ def play(args, browser, fast, timeout_s, then=None):
     try:
         if not wait_port(port):
             raise RuntimeError("jointctl scope did not listen: " + server.stderr.read())
+        url = announced_url(server)
         start = time.time()
-        browser.get(f"http://127.0.0.1:{port}/")
+        browser.get(url)  # with the run's token, as the user opens it
         counters = None
         while time.time() - start < timeout_s:
             counters = browser.js("return window.scope ? window.scope.counters : null")

@@ -48,6 +48,14 @@ std::string result_json(const ScopeActionResult& r) {
          ",\"message\":" + tools::json_quoted(r.message) + "}";
 }
 
+// `s` for a line on stderr: at most `n` characters, control characters as '?'.
+std::string printable(const std::string& s, std::size_t n) {
+  std::string out = s.substr(0, n);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  return out;
+}
+
 std::optional<std::string> header(const httplib::Request& req, const char* name) {
   if (!req.has_header(name)) return std::nullopt;
   return req.get_header_value(name);
@@ -67,6 +75,10 @@ void guard(httplib::Server& server, int port, const std::string& token) {
                              header(req, "Transfer-Encoding")};
         const std::optional<ScopeRefusal> refusal = check_scope_request(r, port, token);
         if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+        // On stderr too: what was refused, and why (a page trying the scope shows here).
+        std::cerr << ("jointctl scope: refused " + printable(req.method, 16) + " " +
+                      printable(req.path, 64) + ": " + std::to_string(refusal->status) + " " +
+                      refusal->message + "\n");
         res.status = refusal->status;
         res.set_header("Connection", "close");
         res.set_content("jointctl scope: " + refusal->message + "\n", "text/plain");
@@ -149,6 +161,10 @@ int run_scope(const ScopeOptions& options, hal::CanBus& bus, ReplayBus* replay) 
       else
         r.message = "no answer from the bus loop within 5 s";
     }
+    // Each action taken in, with its answer: a record of what the page commanded.
+    std::cerr << ("jointctl scope: action node " + std::to_string(a.node) + " " +
+                  printable(a.command, 16) + (a.name.empty() ? "" : " " + printable(a.name, 64)) +
+                  (a.value.empty() ? "" : " " + printable(a.value, 32)) + ": " + r.message + "\n");
     res.set_content(result_json(r), "application/json");
   });
   server.Get("/events", [&](const httplib::Request&, httplib::Response& res) {
