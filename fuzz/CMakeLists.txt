@@ -41,3 +41,8 @@ jtf_fuzz_reader(fuzz_rig_yaml jtf_fuzz_rig_reader)
 jtf_fuzz_reader(fuzz_csv_static jtf_fuzz_csv_reader)
 jtf_fuzz_reader(fuzz_csv_hammer jtf_fuzz_csv_reader)
 jtf_fuzz_reader(fuzz_csv_trace jtf_fuzz_csv_reader)
+
+# jointctl scope --replay's candump -l reader (its source alone: no HTTP server).
+add_library(jtf_fuzz_replay_reader STATIC ${PROJECT_SOURCE_DIR}/tools/jointctl/replay_bus.cpp)
+target_link_libraries(jtf_fuzz_replay_reader PRIVATE jtf_host_flags)
+jtf_fuzz_reader(fuzz_replay_log jtf_fuzz_replay_reader)
