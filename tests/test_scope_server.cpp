@@ -285,12 +285,14 @@ TEST(ScopeServer, ABigBodyIsRefusedUnreadAndTheMemoryStaysFlat) {
   });
   EXPECT_LT(peak, before + (std::size_t{32} << 20))
       << "resident " << before / 1048576 << " MiB before, " << peak / 1048576 << " MiB at peak";
-  // What the refusals say, and that a small action still goes through.
-  std::string r =
-      server.post("Host: " + server.own() + "\r\nOrigin: http://" + server.own() + "\r\n" + token,
-                  "node=1&command=enable&value=" + std::string(5000, '1'));
+  // What the refusals say (from the headers alone: a body left unread in the socket when the
+  // server closes would reset the connection before the answer is read), and that a small
+  // action still goes through.
+  std::string r = server.request("POST /action", "Host: " + server.own() + "\r\nOrigin: http://" +
+                                                     server.own() + "\r\n" + token +
+                                                     "Content-Length: 4097\r\n");
   EXPECT_EQ(status_of(r), 413) << r;
-  EXPECT_NE(r.find("Content-Length '"), std::string::npos) << r;
+  EXPECT_NE(r.find("Content-Length '4097'"), std::string::npos) << r;
   EXPECT_NE(r.find("at most 4096 bytes"), std::string::npos) << r;
   r = big_post(server, token, 0, true);
   EXPECT_EQ(status_of(r), 411) << r;
