@@ -91,6 +91,9 @@ function controls(id, el) {
 // Jupyter does: the server takes a POST only with it in the X-JTF-Token header (which a form of
 // another site cannot send) and with this page's Origin (docs/scope.md).
 const TOKEN = new URLSearchParams(window.location.search).get("token") || "";
+if (!TOKEN)
+  document.getElementById("source").insertAdjacentText("afterend",
+    " no ?token= in this page's URL: actions are refused (open the URL jointctl scope printed)");
 
 async function sendAction(node, command, name, value, resultEl, paramValueEl) {
   resultEl.textContent = "...";
