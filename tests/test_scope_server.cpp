@@ -51,7 +51,9 @@ int connect_to(int port) {
     ::close(s);
     return -1;
   }
-  timeval timeout{1, 0};  // a server that does not answer fails the test, it does not hang it
+  // A server that does not answer within 3 s fails the test, it does not hang it (3 s, not less:
+  // the suite also runs under ASan on a loaded 2-core machine).
+  timeval timeout{3, 0};
   ::setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
   return s;
 }
@@ -327,12 +329,10 @@ TEST(ScopeServer, EventStreamsAreBoundedAndInfoStillAnswers) {
   EXPECT_EQ(streaming, kMaxEventReaders);
   EXPECT_EQ(refused, 8 - kMaxEventReaders);
   for (int k = 0; k < 3; ++k) {
-    const auto start = Clock::now();
+    // Unbounded, the pool had no thread left and /info got no answer at all (the receive's
+    // timeout): an answer is the check, not how fast it came.
     const std::string info = server.request("GET /info", "Host: " + server.own() + "\r\n");
-    const auto took = Clock::now() - start;
     EXPECT_EQ(status_of(info), 200) << info.substr(0, 200);
-    EXPECT_LT(took, std::chrono::milliseconds(500))
-        << std::chrono::duration<double>(took).count() << " s";
   }
   for (int s : streams) ::close(s);  // each frees its place within the stream's 0.5 s wake-up
   int again = 0;
