@@ -25,7 +25,9 @@ namespace {
 
 // Every key of every map a plain scalar, and each once: yaml-cpp keeps a duplicate key
 // ({kp: 1, kp: 2}) and reads the first, and a map or a list as a key fails as "bad conversion".
-// Depth-first; yaml-cpp's parser bounds the nesting.
+// Depth-first over a tree: StructureCheck has refused aliases (which made the tree a graph: a
+// cycle recursed without end, nested aliases multiplied the walk 9x a level) and bounded the
+// depth before the nodes were built.
 void check_keys(const YAML::Node& node, const std::string& path) {
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
@@ -43,35 +45,67 @@ void check_keys(const YAML::Node& node, const std::string& path) {
   }
 }
 
-// Parser events that only count documents.
-struct DocumentCounter final : YAML::EventHandler {
+// The parser's events, before any node is built: refuses anchors and
+// aliases (a configuration does not need them; an alias to its own map, `a: &a {b: *a}`, made
+// every reader of the tree recurse until the stack overflowed) and nesting deeper than
+// kMaxNesting maps and lists.
+struct StructureCheck final : YAML::EventHandler {
+  std::string where;
+  int depth = 0;
+
+  static constexpr int kMaxNesting = 64;  // our files nest 4 deep
+
+  [[noreturn]] void refuse(const YAML::Mark& mark, const std::string& why) const {
+    fail((where.empty() ? "yaml" : where) + ": line " + std::to_string(mark.line + 1) +
+             ", column " + std::to_string(mark.column + 1),
+         why);
+  }
+  void anchor(const YAML::Mark& mark, YAML::anchor_t id) const {
+    if (id != YAML::NullAnchor)
+      refuse(mark, "an anchor (&name): anchors and aliases are not accepted in a configuration");
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t id) {
+    anchor(mark, id);
+    if (++depth > kMaxNesting)
+      refuse(mark, "maps and lists nested deeper than " + std::to_string(kMaxNesting));
+  }
+
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t id) override { anchor(mark, id); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    refuse(mark, "an alias (*name): anchors and aliases are not accepted in a configuration");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t id,
+                const std::string&) override {
+    anchor(mark, id);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t id,
+                       YAML::EmitterStyle::value) override {
+    open(mark, id);
+  }
+  void OnSequenceEnd() override { --depth; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t id,
+                  YAML::EmitterStyle::value) override {
+    open(mark, id);
+  }
+  void OnMapEnd() override { --depth; }
 };
 
 }  // namespace
 
 YAML::Node parse(const std::string& text, const std::string& where) {
   YAML::Node root;
+  StructureCheck check;
+  check.where = where;
   int documents = 0;
   try {
-    root = YAML::Load(text);  // the first document
-    // Are there more? Counted by the parser's events, at most two: yaml-cpp's LoadAll never
-    // returns for a stray ',' (an endless run of empty documents; the fuzzer found it).
+    // The events first, at most two documents: yaml-cpp's LoadAll never returns for a stray ','
+    // (an endless run of empty documents; the fuzzer found it).
     std::stringstream in(text);
     YAML::Parser parser(in);
-    DocumentCounter counter;
-    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+    while (documents < 2 && parser.HandleNextDocument(check)) ++documents;
+    root = YAML::Load(text);  // the first document, a tree of bounded depth
   } catch (const YAML::Exception& e) {
     throw InputError((where.empty() ? "" : where + ": ") + "yaml: " + e.what());
   }
@@ -152,7 +186,12 @@ void Section::read(const char* key, double& out) const {
   if (has(key)) out = number(node_[key], path(key));
 }
 void Section::read(const char* key, float& out) const {
-  if (has(key)) out = static_cast<float>(number(node_[key], path(key)));
+  if (!has(key)) return;
+  // Within a float: 1e300 became Inf, which the range checks then reported as "must be >= 0".
+  const double v = number(node_[key], path(key));
+  if (std::fabs(v) > std::numeric_limits<float>::max())
+    fail(path(key), "must be within +/-3.4e38 (a 32-bit float), got " + node_[key].Scalar());
+  out = static_cast<float>(v);
 }
 void Section::read(const char* key, int& out) const {
   if (!has(key)) return;

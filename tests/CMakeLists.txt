@@ -123,6 +123,7 @@ jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
 jtf_test(test_scope_stream LABEL unit LINK jtf_scope)
 jtf_test(test_scope_actions LABEL unit LINK jtf_scope jtf_hal_loopback)
 jtf_test(test_json_text LABEL unit LINK jtf_tools_lib)
+jtf_test(test_yaml_section LABEL unit LINK jtf_yaml)
 
 # jointctl scope and out/index.html in a real browser (label browser): chromium headless via chromedriver
 # against a replay of tests/data/scope_replay.log (written by make_scope_log).
