@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -125,6 +126,29 @@ TEST(OutputFile, OnlyACommittedFileReplacesTheTarget) {
     EXPECT_EQ(std::string(e.what()).rfind("--csv: /dev/full: cannot write", 0), 0u) << e.what();
   }
   EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));  // written in place, not replaced
+}
+
+// The temporary was OUT.tmp.<pid>, opened following symbolic links: a link planted there (for
+// this PID or the next) made a save overwrite the link's target. Now its name is random and it
+// is created exclusively; the new file has the permissions of one made by open(2), not
+// mkstemp's 0600, and an empty path is refused.
+TEST(OutputFile, APlantedSymbolicLinkIsNotFollowed) {
+  const std::string dir = testing::TempDir() + "/output_file_link";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string victim = dir + "/victim", path = dir + "/out.csv";
+  std::ofstream(victim) << "precious";
+  for (int pid = ::getpid(); pid < ::getpid() + 3; ++pid)
+    std::filesystem::create_symlink(victim, path + ".tmp." + std::to_string(pid));
+  ASSERT_EQ(jtf::tools::write_file_atomically(path, "t\n1\n"), "");
+  EXPECT_EQ(read_all(victim), "precious");
+  EXPECT_EQ(read_all(path), "t\n1\n");
+  EXPECT_FALSE(std::filesystem::is_symlink(path));
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  const auto perms = std::filesystem::status(path).permissions();
+  EXPECT_EQ(static_cast<mode_t>(perms) & 0777, 0666 & ~mask);
+  EXPECT_NE(jtf::tools::write_file_atomically("", "x"), "");
 }
 
 }  // namespace
