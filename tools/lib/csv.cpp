@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "tools/lib/atomic_file.hpp"
@@ -33,6 +34,13 @@ std::string text_of(double v) {
   return out.str();
 }
 
+// A field as it appears in an error: at most 40 characters (a 10 MB field was echoed whole).
+std::string shown(const std::string& field) {
+  constexpr std::size_t kMax = 40;
+  if (field.size() <= kMax) return "'" + field + "'";
+  return "'" + field.substr(0, kMax) + "...' (" + std::to_string(field.size()) + " characters)";
+}
+
 // A field as a double: the whole field must be a number. A value that underflows (1e-320, a
 // subnormal, or below it) is a number and is taken as strtod rounds it; one that overflows
 // (1e400) is beyond a double's range.
@@ -42,9 +50,9 @@ double parse_field(const std::string& field, const std::string& where) {
   errno = 0;
   const double v = field.empty() ? 0.0 : std::strtod(begin, &end);
   if (field.empty() || end != begin + field.size() || std::isspace(field[0]))
-    throw InputError(where + "'" + field + "' is not a number");
+    throw InputError(where + shown(field) + " is not a number");
   if (errno == ERANGE && std::fabs(v) > 1.0)
-    throw InputError(where + "'" + field + "' is beyond the range of a double");
+    throw InputError(where + shown(field) + " is beyond the range of a double");
   if (!std::isfinite(v)) throw InputError(where + "NaN or Inf");
   return v;
 }
@@ -99,7 +107,13 @@ CsvTable read_csv(std::istream& in, const std::string& path) {
   table.path = path;
   std::string line;
   if (!std::getline(in, line)) throw InputError(path + ": empty file");
+  // A UTF-8 byte order mark (what some spreadsheets write first) is not part of the first name.
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
   table.names = split(line);
+  std::set<std::string> seen;
+  for (const std::string& name : table.names)
+    if (!seen.insert(name).second)  // column() would read the first one only
+      throw InputError(path + ":1: column " + shown(name) + " appears twice in the header");
   table.columns.resize(table.names.size());
   for (std::size_t line_no = 2; std::getline(in, line); ++line_no) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -110,7 +124,7 @@ CsvTable read_csv(std::istream& in, const std::string& path) {
                        std::to_string(table.names.size()));
     for (std::size_t j = 0; j < fields.size(); ++j)
       table.columns[j].push_back(
-          parse_field(fields[j], where + ": column '" + table.names[j] + "': "));
+          parse_field(fields[j], where + ": column " + shown(table.names[j]) + ": "));
     table.line_of_row.push_back(line_no);
   }
   return table;
