@@ -125,6 +125,7 @@ jtf_test(test_scope_actions LABEL unit LINK jtf_scope jtf_hal_loopback)
 jtf_test(test_json_text LABEL unit LINK jtf_tools_lib)
 jtf_test(test_yaml_section LABEL unit LINK jtf_yaml)
 jtf_test(test_csv LABEL unit LINK jtf_tools_lib)
+jtf_test(test_output_paths LABEL unit LINK jtf_tools_lib)
 
 # jointctl scope and out/index.html in a real browser (label browser): chromium headless via chromedriver
 # against a replay of tests/data/scope_replay.log (written by make_scope_log).

@@ -1,6 +1,7 @@
 # Host tools. Shared pieces (CSV, transfer functions, errors) in lib/; each tool in its folder
 # with its library and its `jtf` subcommand file.
-add_library(jtf_tools_lib STATIC lib/atomic_file.cpp lib/csv.cpp lib/json_text.cpp lib/transfer_function.cpp)
+add_library(jtf_tools_lib STATIC lib/atomic_file.cpp lib/csv.cpp lib/json_text.cpp lib/output_paths.cpp
+            lib/transfer_function.cpp)
 target_include_directories(jtf_tools_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jtf_tools_lib PUBLIC Eigen3::Eigen)
 target_link_libraries(jtf_tools_lib PRIVATE jtf_host_flags)
