@@ -48,7 +48,7 @@ OutputFile::OutputFile(std::string option, std::string path)
     // planted there redirect the write to any file the user can write.
     const std::filesystem::path p(path_);
     const std::filesystem::path dir = p.parent_path().empty() ? "." : p.parent_path();
-    const std::string name = (dir / ("." + p.filename().string() + ".tmp.XXXXXX")).string();
+    const std::string name = (dir / (p.filename().string() + ".tmp.XXXXXX")).string();
     std::vector<char> buffer(name.begin(), name.end());
     buffer.push_back('\0');
     fd = ::mkostemp(buffer.data(), O_CLOEXEC);
