@@ -3,6 +3,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "closed_loop/rig_config.hpp"
 
@@ -176,6 +178,24 @@ TEST(RigConfig, DuplicateKeysSecondDocumentsAndMapKeysAreRefused) {
   expect_error("servo: {calibration: {autozero_samples: -4294967296}}\n",
                "servo.calibration.autozero_samples");
   EXPECT_EQ(parse("# only a comment\n").plant.load.mass_kg, 7.2);
+}
+
+// A float key given a number beyond a float's range was Inf when checked, and the message was of
+// another range: "must be >= 0" of velocity_filter_s 1e300, "must be finite and >= 0" of kp 1e308.
+TEST(RigConfig, AFloatKeyBeyondAFloatsRangeNamesThatRange) {
+  for (const auto& [text, key] :
+       {std::pair<std::string, std::string>{"servo: {velocity_filter_s: 1e300}\n",
+                                            "servo.velocity_filter_s"},
+        {"servo: {pid: {kp: 1e308}}\n", "servo.pid.kp"}}) {
+    try {
+      parse(text);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + ": must be within +/-3.4e38 (a 32-bit float)", 0),
+                0u)
+          << e.what();
+    }
+  }
 }
 
 // A plant the sim cannot integrate is refused by the key that makes it so: a rotor of
