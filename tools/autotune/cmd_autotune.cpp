@@ -6,6 +6,7 @@
 #include "tools/autotune/autotune.hpp"
 #include "tools/autotune/can_autotune.hpp"
 #include "tools/jtf/commands.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 
@@ -38,6 +39,7 @@ void add_autotune_command(CLI::App& app, Action& action) {
         std::cout << can_autotune_json(r) << std::endl;
         return 0;
       }
+      check_output_paths({{"--out", o->out_path}}, {{"--config", o->config_path}});
       closed_loop::RigConfig rig = closed_loop::default_rig_config();
       if (!o->config_path.empty()) rig = closed_loop::load_rig_config(o->config_path, rig);
       const AutotuneResult r = autotune(rig, o->autotune);

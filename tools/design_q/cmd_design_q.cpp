@@ -12,6 +12,7 @@
 #include "tools/jtf/commands.hpp"
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/atomic_file.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -43,6 +44,7 @@ void write_plot(std::ostream& out, const DesignSpec& spec, const QDesign& d) {
 }
 
 int run(const DesignQOptions& o) {
+  check_output_paths({{"--out", o.out_path}, {"--svg", o.svg_path}}, {{"--spec", o.spec_path}});
   const DesignSpec spec = load_design_spec(o.spec_path);
   const QDesign design = design_q(spec);
   const std::string yaml = q_yaml(spec, design);

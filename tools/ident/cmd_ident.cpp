@@ -10,6 +10,7 @@
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -62,6 +63,7 @@ void write_bode(const IdentResult& r, std::ostream& out) {
 }
 
 int run_ident(const IdentCli& cli) {
+  check_output_paths({{"--svg", cli.svg_path}}, {{"--q0", cli.q0_path}, {"--q1", cli.q1_path}});
   ident::RunSeries q0 = ident::run_series_from_csv(read_csv(cli.q0_path));
   ident::RunSeries q1 = ident::run_series_from_csv(read_csv(cli.q1_path));
   const IdentResult result = ident::identify(q0, q1, cli.options);  // validates everything

@@ -7,7 +7,9 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
@@ -18,6 +20,7 @@
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -69,26 +72,55 @@ RigConfig rig_with_q(RigConfig rig, const std::string& q) {
   return rig;
 }
 
-int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file) {
+// A --q that names a file (not off or one): an input of the run.
+std::string q_file_of(const std::string& q) { return q == "off" || q == "one" ? "" : q; }
+
+// The --out folder: made when missing; anything else there than a folder is refused by name.
+void make_out_dir(const std::string& out_dir) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(out_dir, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw ConfigError("--out: " + out_dir + ": not a folder");
+  std::filesystem::create_directories(out_dir, error);
+  if (error)
+    throw ConfigError("--out: " + out_dir + ": cannot make the folder: " + error.message());
+}
+
+int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file,
+             const std::string& config_path) {
   if (!q_file.empty()) rig_with_q(rig, q_file);  // a bad --q is refused before anything is run
-  std::filesystem::create_directories(out_dir);
-  std::vector<std::unique_ptr<OutputFile>> files;  // put in place only when every run succeeded
   std::vector<std::string> qs{"off", "one"};
   if (!q_file.empty()) qs.push_back(q_file);
+  const std::vector<std::string> experiments{"disturbance", "payload"};
+  const auto stem = [&](const std::string& name, const std::string& q) {
+    return out_dir + "/" + name + "_q_" + (q == q_file ? "designed" : q);
+  };
+  std::vector<NamedPath> outputs;
+  for (const std::string& name : experiments)
+    for (const std::string& q : qs) {
+      outputs.push_back({"--out", stem(name, q) + ".csv"});
+      outputs.push_back({"--out", stem(name, q) + ".svg"});
+    }
+  outputs.push_back({"--out", out_dir + "/index.html"});
+  check_output_paths(outputs, {{"--config", config_path}, {"--q", q_file_of(q_file)}});
+  make_out_dir(out_dir);
+  // Every output opened (as a temporary) before any run, so one that cannot be written (a
+  // folder named index.html) fails before anything is in place; all put in place at the end.
+  std::vector<std::unique_ptr<OutputFile>> files;
+  for (const NamedPath& out : outputs)
+    files.push_back(std::make_unique<OutputFile>(out.option, out.path));
   const auto q_label = [](const std::string& q) {
     return q == "off" ? std::string("Q = 0 (JTF off)") : q == "one" ? "Q = 1" : "designed Q";
   };
   std::vector<DemoRun> runs, sensitivity;
   std::printf("%-12s %-5s %16s %19s %16s %14s\n", "experiment", "Q", "rms_error_rad",
               "rms_link_error_rad", "max_error_rad", "faults");
-  for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
+  std::size_t next_file = 0;
+  for (const std::string& name : experiments) {
     for (const std::string& q : qs) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
-      const std::string stem = out_dir + "/" + name + "_q_" + (q == q_file ? "designed" : q);
-      OutputFile& csv = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".csv"));
-      OutputFile& svg = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".svg"));
-      write_csv(r, csv.stream());
-      write_plot(r, svg.stream(),
+      write_csv(r, files[next_file++]->stream());
+      write_plot(r, files[next_file++]->stream(),
                  name + ", Q = " +
                      (q == "off"   ? "0 (no JTF)"
                       : q == "one" ? "1"
@@ -115,8 +147,8 @@ int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string
     std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
                 s1.magnitude_rad_per_Nm[i],
                 20.0 * std::log10(s1.magnitude_rad_per_Nm[i] / s0.magnitude_rad_per_Nm[i]));
+  write_demo_page(files[next_file]->stream(), rig, runs, sensitivity);
   for (const auto& file : files) file->commit();  // all runs done: the files into place
-  write_demo_page(out_dir + "/index.html", rig, runs, sensitivity);
   std::printf("\nCSV and SVG files and index.html (all runs overlaid) in %s/\n", out_dir.c_str());
   return 0;
 }
@@ -215,6 +247,8 @@ RigConfig load_rig(const std::string& config_path) {
 }
 
 int run_sim(const SimOptions& o) {
+  check_output_paths({{"--csv", o.csv_path}, {"--svg", o.svg_path}},
+                     {{"--config", o.config_path}, {"--q", q_file_of(o.q_choice)}});
   if (o.experiment == "arm")
     return run_sim_arm(o.arm, o.config_path, o.seconds, parse_seed(o.seed_text), o.csv_path,
                        o.svg_path);
@@ -259,7 +293,9 @@ void add_sim_commands(CLI::App& app, Action& action) {
   demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files");
   demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})");
   demo->callback([o, &action] {
-    action = [o] { return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice); };
+    action = [o] {
+      return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice, o->config_path);
+    };
   });
 }
 

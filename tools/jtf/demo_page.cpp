@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "common/input_error.hpp"
-#include "tools/lib/atomic_file.hpp"
 #include "tools/lib/json_text.hpp"
 #include "tools/lib/transfer_function.hpp"
 
@@ -114,7 +113,7 @@ std::vector<double> demo_sensitivity_freqs_rad_s() {
   return {1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0};
 }
 
-void write_demo_page(const std::string& path, const closed_loop::RigConfig& rig,
+void write_demo_page(std::ostream& out, const closed_loop::RigConfig& rig,
                      const std::vector<DemoRun>& runs, const std::vector<DemoRun>& sensitivity) {
   const std::string uplot_dir = JTF_UPLOT_DIR, page_dir = JTF_DEMO_PAGE_DIR;
   const std::string html = read_text(page_dir + "/index.html");
@@ -127,9 +126,7 @@ void write_demo_page(const std::string& path, const closed_loop::RigConfig& rig,
       read_text(uplot_dir + "/uPlot.iife.min.js") +
       "\n</script>\n<script>\nconst DEMO = " + page_json(rig, runs, sensitivity) +
       ";\n</script>\n<script>\n" + read_text(page_dir + "/demo.js") + "</script>\n";
-  const std::string why =
-      write_file_atomically(path, html.substr(0, at) + inlined + html.substr(at + marker.size()));
-  if (!why.empty()) throw std::runtime_error("cannot write " + path + ": " + why);
+  out << html.substr(0, at) << inlined << html.substr(at + marker.size());
 }
 
 }  // namespace jtf::tools

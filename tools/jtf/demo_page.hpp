@@ -5,6 +5,7 @@
 // log-frequency axes. One self-contained file: the data, uPlot's JS and CSS and the page's own
 // script (tools/jtf/demo_page/) inlined, so it opens from the file system with no server.
 #pragma once
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,11 +22,12 @@ struct DemoRun {
 // The frequencies of the demo's sensitivity runs, rad/s (log-spaced over the chapter's range).
 std::vector<double> demo_sensitivity_freqs_rad_s();
 
-// Writes the page; runs of one experiment share its panels, in the order given. `sensitivity`:
-// the sensitivity runs, the first with Q = 0 and the second with Q = 1 (their ratio is drawn
-// against |H - 1|). Throws jtf::InputError naming a missing uPlot file (tools/run.sh installs it)
-// and std::runtime_error when the page cannot be written.
-void write_demo_page(const std::string& path, const closed_loop::RigConfig& rig,
+// Writes the page to `out` (an OutputFile's stream: the demo opens every output before its
+// runs); runs of one experiment share its panels, in the order given. `sensitivity`: the
+// sensitivity runs, the first with Q = 0 and the second with Q = 1 (their ratio is drawn
+// against |H - 1|). Throws jtf::InputError naming a missing uPlot file (tools/run.sh installs
+// it) and std::runtime_error for a page template without its marker.
+void write_demo_page(std::ostream& out, const closed_loop::RigConfig& rig,
                      const std::vector<DemoRun>& runs, const std::vector<DemoRun>& sensitivity);
 
 }  // namespace jtf::tools
