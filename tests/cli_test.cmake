@@ -328,6 +328,16 @@ if(NOT demo_left STREQUAL "${work}/demo_blocked/index.html")
 endif()
 expect_refusal("--out: ${work}/spec.yaml: not a folder" ${JTF} demo --out ${work}/spec.yaml)
 
+# An empty path is refused, not taken as the option not given (through sh: a CMake list drops an
+# empty argument).
+foreach(option --config --q --csv --svg)
+  expect_refusal("${option}: an empty path" sh -c "\"$0\" sim payload --seconds 1 ${option} ''" ${JTF})
+endforeach()
+expect_refusal("--out: an empty path" sh -c "\"$0\" demo --out ''" ${JTF})
+expect_refusal("--spec: an empty path" sh -c "\"$0\" design-q --spec '' --out Q.yaml" ${JTF})
+expect_refusal("--svg: an empty path" sh -c "\"$0\" ident --q0 a.csv --q1 b.csv --svg ''" ${JTF})
+expect_refusal("--config: an empty path" sh -c "\"$0\" autotune --config ''" ${JTF})
+
 # CSV: a UTF-8 byte order mark is accepted; a column named twice is refused.
 execute_process(COMMAND sh -c "printf '\\357\\273\\277' > \"$1\" && cat \"$2\" >> \"$1\""
                         sh ${work}/hammer_bom.csv ${work}/hammer.csv)

@@ -18,8 +18,8 @@ void add_autotune_command(CLI::App& app, Action& action) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("autotune", "identify H and G, design Q, verify it (sim)");
-  cmd->add_option("--config", o->config_path, "YAML rig configuration");
-  cmd->add_option("--out", o->out_path, "write the designed Q as Q.yaml");
+  cmd->add_option("--config", o->config_path, "YAML rig configuration")->check(non_empty_path());
+  cmd->add_option("--out", o->out_path, "write the designed Q as Q.yaml")->check(non_empty_path());
   cmd->add_option("--ident-seconds", o->autotune.ident_seconds, "each identification run");
   cmd->add_option("--ident-bandwidth-Hz", o->autotune.ident_bandwidth_Hz, "its disturbance band");
   cmd->add_option("--order-g", o->autotune.order_g, "denominator order of the G fit");

@@ -67,9 +67,14 @@ void add_design_q_command(CLI::App& app, Action& action) {
   auto o = std::make_shared<DesignQOptions>();
   CLI::App* cmd = app.add_subcommand(
       "design-q", "H-infinity optimal JTF filter Q(s) of eq. 28 (SLICOT SB10FD)");
-  cmd->add_option("--spec", o->spec_path, "YAML: H, W1 or G, W2, rate_Hz, freqs_rad_s")->required();
-  cmd->add_option("--out", o->out_path, "Q.yaml to write (q_filter, gamma, sos)")->required();
-  cmd->add_option("--svg", o->svg_path, "plot of |chi|, |Q| and the weighted cost");
+  cmd->add_option("--spec", o->spec_path, "YAML: H, W1 or G, W2, rate_Hz, freqs_rad_s")
+      ->required()
+      ->check(non_empty_path());
+  cmd->add_option("--out", o->out_path, "Q.yaml to write (q_filter, gamma, sos)")
+      ->required()
+      ->check(non_empty_path());
+  cmd->add_option("--svg", o->svg_path, "plot of |chi|, |Q| and the weighted cost")
+      ->check(non_empty_path());
   cmd->callback([o, &action] { action = [o] { return run(*o); }; });
 }
 

@@ -84,9 +84,11 @@ void add_ident_command(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "ident", "identify H(s) and G(s) from a Q = 0 and a Q = 1 disturbance run (eq. 29)");
   cmd->add_option("--q0", cli->q0_path, "CSV of the run with Q = 0 (jtf sim disturbance --q off)")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   cmd->add_option("--q1", cli->q1_path, "CSV of the run with Q = 1 (jtf sim disturbance --q one)")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   cmd->add_option("--order-h", cli->options.order_h,
                   "denominator degree of H (numerator degree one less)")
       ->capture_default_str();
@@ -105,7 +107,8 @@ void add_ident_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-h-std", cli->options.max_h_std,
                   "H band: largest predicted relative standard error of the empirical H")
       ->capture_default_str();
-  cmd->add_option("--svg", cli->svg_path, "write a Bode magnitude plot (data vs fit) as SVG");
+  cmd->add_option("--svg", cli->svg_path, "write a Bode magnitude plot (data vs fit) as SVG")
+      ->check(non_empty_path());
   cmd->callback([cli, &action] { action = [cli] { return run_ident(*cli); }; });
 }
 

@@ -278,20 +278,25 @@ void add_sim_commands(CLI::App& app, Action& action) {
                   "disturbance | payload | sensitivity | static | hammer | arm")
       ->required();
   sim->add_option("--inertia", o->inertia_kgm2, "hammer: I_zz of the disk on the sensor, kg·m²");
-  sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
-  sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
+  sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)")
+      ->check(non_empty_path());
+  sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})")
+      ->check(non_empty_path());
   sim->add_option("--seconds", o->seconds, "duration (0: the experiment's default)");
   sim->add_option("--seed", o->seed_text, "disturbance seed (0 .. 2^64 - 1)");
-  sim->add_option("--csv", o->csv_path, "write the trace as CSV");
-  sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG");
+  sim->add_option("--csv", o->csv_path, "write the trace as CSV")->check(non_empty_path());
+  sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG")
+      ->check(non_empty_path());
   sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");
   add_sim_arm_options(*sim, o->arm);
   sim->callback([o, &action] { action = [o] { return run_sim(*o); }; });
 
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
-  demo->add_option("--config", o->config_path, "YAML rig configuration");
-  demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files");
-  demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})");
+  demo->add_option("--config", o->config_path, "YAML rig configuration")->check(non_empty_path());
+  demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files")
+      ->check(non_empty_path());
+  demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})")
+      ->check(non_empty_path());
   demo->callback([o, &action] {
     action = [o] {
       return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice, o->config_path);

@@ -174,7 +174,8 @@ void add_sensor_command(CLI::App& app, Action& action) {
   CLI::App* decouple =
       sensor->add_subcommand("decouple", "w = t^T C and Monte Carlo cross-sensitivity");
   decouple->add_option("--geometry", o->geometry, "four (section 3.1) or six (six-wing)");
-  decouple->add_option("--config", o->config_path, "YAML: sensitivity_matrix, sign_vector");
+  decouple->add_option("--config", o->config_path, "YAML: sensitivity_matrix, sign_vector")
+      ->check(non_empty_path());
   decouple->add_option("--spread", o->spread, "gauge gain error, relative standard deviation");
   decouple->add_option("--trials", o->trials, "Monte Carlo trials");
   decouple->add_option("--seed", o->seed, "Monte Carlo seed");
@@ -184,11 +185,12 @@ void add_sensor_command(CLI::App& app, Action& action) {
       sensor->add_subcommand("calibrate", "static test: alpha, linearity, hysteresis");
   calibrate_cmd
       ->add_option("--csv", o->csv_path, "t, applied_torque_Nm, applied_bending_Nm, output_V")
+      ->check(non_empty_path())
       ->required();
   calibrate_cmd->callback([o, &action] { action = [o] { return run_calibrate(*o); }; });
 
   CLI::App* modal = sensor->add_subcommand("modal", "hammer test: modes and stiffnesses");
-  modal->add_option("--csv", o->csv_path, "t, output_V")->required();
+  modal->add_option("--csv", o->csv_path, "t, output_V")->required()->check(non_empty_path());
   modal->add_option("--fs", o->fs_Hz, "sample rate, Hz");
   modal->add_option("--inertia", o->inertia_kgm2, "I_zz of the disk, kg·m²")->required();
   modal->callback([o, &action] { action = [o] { return run_modal(*o); }; });
