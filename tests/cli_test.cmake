@@ -350,4 +350,12 @@ execute_process(COMMAND awk -F, "{print $0 \",\" $2}" ${work}/hammer.csv
                 OUTPUT_FILE ${work}/dup_column.csv)  # t,output_V,output_V: the first was read
 expect_refusal("dup_column.csv:1: column 'output_V' appears twice in the header" ${JTF} sensor modal --csv ${work}/dup_column.csv --inertia 0.24)
 
+# Options that do not apply to the run are refused, not ignored.
+expect_refusal("--seconds requires --can" ${JTF} autotune --seconds 5)
+expect_refusal("--node requires --can" ${JTF} autotune --node 2)
+expect_refusal("--can excludes --ident-seconds" ${JTF} autotune --can vcan0 --ident-seconds 5)
+expect_refusal("--inertia: does not apply to sim payload \\(only to hammer\\)" ${JTF} sim payload --inertia 2)
+expect_refusal("--freqs: does not apply to sim payload" ${JTF} sim payload --freqs 1)
+expect_refusal("--controller: does not apply to sim payload \\(only to arm\\)" ${JTF} sim payload --controller pd)
+expect_refusal("--q: does not apply to sim arm" ${JTF} sim arm --q one)
 message(STATUS "cli files ok")

@@ -20,14 +20,23 @@ void add_autotune_command(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand("autotune", "identify H and G, design Q, verify it (sim)");
   cmd->add_option("--config", o->config_path, "YAML rig configuration")->check(non_empty_path());
   cmd->add_option("--out", o->out_path, "write the designed Q as Q.yaml")->check(non_empty_path());
-  cmd->add_option("--ident-seconds", o->autotune.ident_seconds, "each identification run");
-  cmd->add_option("--ident-bandwidth-Hz", o->autotune.ident_bandwidth_Hz, "its disturbance band");
+  // The sim's options and the CAN run's exclude each other: one not applying to the run chosen
+  // was ignored (`autotune --seconds 5` ran the sim's default recordings).
+  CLI::Option* can =
+      cmd->add_option("--can", o->can_interface, "run against a joint on this SocketCAN interface");
+  cmd->add_option("--ident-seconds", o->autotune.ident_seconds, "sim: each identification run")
+      ->excludes(can);
+  cmd->add_option("--ident-bandwidth-Hz", o->autotune.ident_bandwidth_Hz,
+                  "sim: its disturbance band")
+      ->excludes(can);
   cmd->add_option("--order-g", o->autotune.order_g, "denominator order of the G fit");
-  cmd->add_option("--can", o->can_interface, "run against a joint on this SocketCAN interface")
-      ->excludes("--config");
-  cmd->add_option("--node", o->can.node, "its node id")->check(CLI::Range(1, 63));
-  cmd->add_option("--seconds", o->can.seconds, "over CAN: each recording");
-  cmd->add_option("--max-h-std", o->can.max_h_std, "over CAN: ident's H band criterion");
+  cmd->get_option("--config")->excludes(can);
+  cmd->add_option("--node", o->can.node, "over CAN: the joint's node id")
+      ->check(CLI::Range(1, 63))
+      ->needs(can);
+  cmd->add_option("--seconds", o->can.seconds, "over CAN: each recording")->needs(can);
+  cmd->add_option("--max-h-std", o->can.max_h_std, "over CAN: ident's H band criterion")
+      ->needs(can);
   cmd->callback([o, &action] {
     action = [o] {
       if (!o->can_interface.empty()) {

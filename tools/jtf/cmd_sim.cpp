@@ -159,7 +159,29 @@ struct SimOptions {
   double seconds = 0.0;
   double inertia_kgm2 = 0.24;
   SimArmOptions arm;
+  std::vector<std::string> given;  // the options on the command line
+  std::set<std::string> arm_only;  // add_sim_arm_options's options
 };
+
+// An option that the experiment does not read is refused, not ignored (`sim payload --inertia 2`
+// ran the payload as if it had not been given).
+void refuse_options_not_for(const SimOptions& o) {
+  const std::vector<std::pair<std::string, std::set<std::string>>> only_for{
+      {"--inertia", {"hammer"}},
+      {"--freqs", {"sensitivity"}},
+      {"--q", {"disturbance", "payload", "sensitivity"}}};
+  for (const std::string& option : o.given) {
+    std::set<std::string> experiments;
+    if (o.arm_only.count(option) != 0) experiments = {"arm"};
+    for (const auto& [name, set] : only_for)
+      if (name == option) experiments = set;
+    if (experiments.empty() || experiments.count(o.experiment) != 0) continue;
+    std::string names;
+    for (const std::string& e : experiments) names += (names.empty() ? "" : ", ") + e;
+    throw ConfigError(option + ": does not apply to sim " + o.experiment + " (only to " + names +
+                      ")");
+  }
+}
 
 // --seed: a whole number of 64 bits at most (not clamped), or none (the config's seed).
 std::optional<std::uint64_t> parse_seed(const std::string& text) {
@@ -247,6 +269,7 @@ RigConfig load_rig(const std::string& config_path) {
 }
 
 int run_sim(const SimOptions& o) {
+  refuse_options_not_for(o);
   check_output_paths({{"--csv", o.csv_path}, {"--svg", o.svg_path}},
                      {{"--config", o.config_path}, {"--q", q_file_of(o.q_choice)}});
   if (o.experiment == "arm")
@@ -288,8 +311,15 @@ void add_sim_commands(CLI::App& app, Action& action) {
   sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG")
       ->check(non_empty_path());
   sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");
+  const std::size_t before_arm = sim->get_options().size();
   add_sim_arm_options(*sim, o->arm);
-  sim->callback([o, &action] { action = [o] { return run_sim(*o); }; });
+  for (std::size_t i = before_arm; i < sim->get_options().size(); ++i)
+    o->arm_only.insert(sim->get_options()[i]->get_name());
+  sim->callback([o, sim, &action] {
+    for (const CLI::Option* option : sim->get_options())
+      if (option->count() > 0) o->given.push_back(option->get_name());
+    action = [o] { return run_sim(*o); };
+  });
 
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
   demo->add_option("--config", o->config_path, "YAML rig configuration")->check(non_empty_path());
