@@ -38,6 +38,14 @@ add_library(jtf_fuzz_csv_reader STATIC
 target_link_libraries(jtf_fuzz_csv_reader PUBLIC jtf_sim Eigen3::Eigen PRIVATE jtf_host_flags)
 
 jtf_fuzz_reader(fuzz_rig_yaml jtf_fuzz_rig_reader)
+# ... again with a dictionary of YAML syntax (anchors, aliases, tags) and the rig's keys, from
+# seeds that include an alias to its own map and billion laughs (read only: -seed_inputs).
+file(GLOB rig_yaml_seeds ${CMAKE_CURRENT_SOURCE_DIR}/rig_yaml_seeds/*.yaml)
+list(JOIN rig_yaml_seeds "," rig_yaml_seed_list)
+add_test(NAME fuzz_rig_yaml_dict
+  COMMAND fuzz_rig_yaml -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz_rig_yaml.dict
+          -seed_inputs=${rig_yaml_seed_list} -runs=100000 -max_len=4096 -seed=1 -timeout=10)
+set_tests_properties(fuzz_rig_yaml_dict PROPERTIES LABELS fuzz TIMEOUT 300)
 jtf_fuzz_reader(fuzz_csv_static jtf_fuzz_csv_reader)
 jtf_fuzz_reader(fuzz_csv_hammer jtf_fuzz_csv_reader)
 jtf_fuzz_reader(fuzz_csv_trace jtf_fuzz_csv_reader)
