@@ -10,6 +10,7 @@
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -62,6 +63,7 @@ void write_bode(const IdentResult& r, std::ostream& out) {
 }
 
 int run_ident(const IdentCli& cli) {
+  check_output_paths({{"--svg", cli.svg_path}}, {{"--q0", cli.q0_path}, {"--q1", cli.q1_path}});
   ident::RunSeries q0 = ident::run_series_from_csv(read_csv(cli.q0_path));
   ident::RunSeries q1 = ident::run_series_from_csv(read_csv(cli.q1_path));
   const IdentResult result = ident::identify(q0, q1, cli.options);  // validates everything
@@ -82,9 +84,11 @@ void add_ident_command(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "ident", "identify H(s) and G(s) from a Q = 0 and a Q = 1 disturbance run (eq. 29)");
   cmd->add_option("--q0", cli->q0_path, "CSV of the run with Q = 0 (jtf sim disturbance --q off)")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   cmd->add_option("--q1", cli->q1_path, "CSV of the run with Q = 1 (jtf sim disturbance --q one)")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   cmd->add_option("--order-h", cli->options.order_h,
                   "denominator degree of H (numerator degree one less)")
       ->capture_default_str();
@@ -103,7 +107,8 @@ void add_ident_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-h-std", cli->options.max_h_std,
                   "H band: largest predicted relative standard error of the empirical H")
       ->capture_default_str();
-  cmd->add_option("--svg", cli->svg_path, "write a Bode magnitude plot (data vs fit) as SVG");
+  cmd->add_option("--svg", cli->svg_path, "write a Bode magnitude plot (data vs fit) as SVG")
+      ->check(non_empty_path());
   cmd->callback([cli, &action] { action = [cli] { return run_ident(*cli); }; });
 }
 

@@ -7,7 +7,9 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
@@ -18,6 +20,7 @@
 #include "tools/jtf/svg_plot.hpp"
 #include "tools/lib/atomic_file.hpp"
 #include "tools/lib/csv.hpp"
+#include "tools/lib/output_paths.hpp"
 
 namespace jtf::tools {
 namespace {
@@ -69,26 +72,55 @@ RigConfig rig_with_q(RigConfig rig, const std::string& q) {
   return rig;
 }
 
-int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file) {
+// A --q that names a file (not off or one): an input of the run.
+std::string q_file_of(const std::string& q) { return q == "off" || q == "one" ? "" : q; }
+
+// The --out folder: made when missing; anything else there than a folder is refused by name.
+void make_out_dir(const std::string& out_dir) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(out_dir, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw ConfigError("--out: " + out_dir + ": not a folder");
+  std::filesystem::create_directories(out_dir, error);
+  if (error)
+    throw ConfigError("--out: " + out_dir + ": cannot make the folder: " + error.message());
+}
+
+int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file,
+             const std::string& config_path) {
   if (!q_file.empty()) rig_with_q(rig, q_file);  // a bad --q is refused before anything is run
-  std::filesystem::create_directories(out_dir);
-  std::vector<std::unique_ptr<OutputFile>> files;  // put in place only when every run succeeded
   std::vector<std::string> qs{"off", "one"};
   if (!q_file.empty()) qs.push_back(q_file);
+  const std::vector<std::string> experiments{"disturbance", "payload"};
+  const auto stem = [&](const std::string& name, const std::string& q) {
+    return out_dir + "/" + name + "_q_" + (q == q_file ? "designed" : q);
+  };
+  std::vector<NamedPath> outputs;
+  for (const std::string& name : experiments)
+    for (const std::string& q : qs) {
+      outputs.push_back({"--out", stem(name, q) + ".csv"});
+      outputs.push_back({"--out", stem(name, q) + ".svg"});
+    }
+  outputs.push_back({"--out", out_dir + "/index.html"});
+  check_output_paths(outputs, {{"--config", config_path}, {"--q", q_file_of(q_file)}});
+  make_out_dir(out_dir);
+  // Every output opened (as a temporary) before any run, so one that cannot be written (a
+  // folder named index.html) fails before anything is in place; all put in place at the end.
+  std::vector<std::unique_ptr<OutputFile>> files;
+  for (const NamedPath& out : outputs)
+    files.push_back(std::make_unique<OutputFile>(out.option, out.path));
   const auto q_label = [](const std::string& q) {
     return q == "off" ? std::string("Q = 0 (JTF off)") : q == "one" ? "Q = 1" : "designed Q";
   };
   std::vector<DemoRun> runs, sensitivity;
   std::printf("%-12s %-5s %16s %19s %16s %14s\n", "experiment", "Q", "rms_error_rad",
               "rms_link_error_rad", "max_error_rad", "faults");
-  for (const std::string& name : {std::string("disturbance"), std::string("payload")}) {
+  std::size_t next_file = 0;
+  for (const std::string& name : experiments) {
     for (const std::string& q : qs) {
       const ExperimentResult r = run_experiment(name, rig_with_q(rig, q), {});
-      const std::string stem = out_dir + "/" + name + "_q_" + (q == q_file ? "designed" : q);
-      OutputFile& csv = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".csv"));
-      OutputFile& svg = *files.emplace_back(std::make_unique<OutputFile>("--out", stem + ".svg"));
-      write_csv(r, csv.stream());
-      write_plot(r, svg.stream(),
+      write_csv(r, files[next_file++]->stream());
+      write_plot(r, files[next_file++]->stream(),
                  name + ", Q = " +
                      (q == "off"   ? "0 (no JTF)"
                       : q == "one" ? "1"
@@ -115,8 +147,8 @@ int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string
     std::printf("%10.3g %14.6g %14.6g %12.2f\n", s0.freq_rad_s[i], s0.magnitude_rad_per_Nm[i],
                 s1.magnitude_rad_per_Nm[i],
                 20.0 * std::log10(s1.magnitude_rad_per_Nm[i] / s0.magnitude_rad_per_Nm[i]));
+  write_demo_page(files[next_file]->stream(), rig, runs, sensitivity);
   for (const auto& file : files) file->commit();  // all runs done: the files into place
-  write_demo_page(out_dir + "/index.html", rig, runs, sensitivity);
   std::printf("\nCSV and SVG files and index.html (all runs overlaid) in %s/\n", out_dir.c_str());
   return 0;
 }
@@ -127,7 +159,29 @@ struct SimOptions {
   double seconds = 0.0;
   double inertia_kgm2 = 0.24;
   SimArmOptions arm;
+  std::vector<std::string> given;  // the options on the command line
+  std::set<std::string> arm_only;  // add_sim_arm_options's options
 };
+
+// An option that the experiment does not read is refused, not ignored (`sim payload --inertia 2`
+// ran the payload as if it had not been given).
+void refuse_options_not_for(const SimOptions& o) {
+  const std::vector<std::pair<std::string, std::set<std::string>>> only_for{
+      {"--inertia", {"hammer"}},
+      {"--freqs", {"sensitivity"}},
+      {"--q", {"disturbance", "payload", "sensitivity"}}};
+  for (const std::string& option : o.given) {
+    std::set<std::string> experiments;
+    if (o.arm_only.count(option) != 0) experiments = {"arm"};
+    for (const auto& [name, set] : only_for)
+      if (name == option) experiments = set;
+    if (experiments.empty() || experiments.count(o.experiment) != 0) continue;
+    std::string names;
+    for (const std::string& e : experiments) names += (names.empty() ? "" : ", ") + e;
+    throw ConfigError(option + ": does not apply to sim " + o.experiment + " (only to " + names +
+                      ")");
+  }
+}
 
 // --seed: a whole number of 64 bits at most (not clamped), or none (the config's seed).
 std::optional<std::uint64_t> parse_seed(const std::string& text) {
@@ -215,6 +269,9 @@ RigConfig load_rig(const std::string& config_path) {
 }
 
 int run_sim(const SimOptions& o) {
+  refuse_options_not_for(o);
+  check_output_paths({{"--csv", o.csv_path}, {"--svg", o.svg_path}},
+                     {{"--config", o.config_path}, {"--q", q_file_of(o.q_choice)}});
   if (o.experiment == "arm")
     return run_sim_arm(o.arm, o.config_path, o.seconds, parse_seed(o.seed_text), o.csv_path,
                        o.svg_path);
@@ -244,22 +301,36 @@ void add_sim_commands(CLI::App& app, Action& action) {
                   "disturbance | payload | sensitivity | static | hammer | arm")
       ->required();
   sim->add_option("--inertia", o->inertia_kgm2, "hammer: I_zz of the disk on the sensor, kg·m²");
-  sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)");
-  sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})");
+  sim->add_option("--config", o->config_path, "YAML rig configuration (only the keys it changes)")
+      ->check(non_empty_path());
+  sim->add_option("--q", o->q_choice, "Q(s): off | one | FILE (YAML with q_filter: {num, den})")
+      ->check(non_empty_path());
   sim->add_option("--seconds", o->seconds, "duration (0: the experiment's default)");
   sim->add_option("--seed", o->seed_text, "disturbance seed (0 .. 2^64 - 1)");
-  sim->add_option("--csv", o->csv_path, "write the trace as CSV");
-  sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG");
+  sim->add_option("--csv", o->csv_path, "write the trace as CSV")->check(non_empty_path());
+  sim->add_option("--svg", o->svg_path, "write a plot of the trace as SVG")
+      ->check(non_empty_path());
   sim->add_option("--freqs", o->freqs_text, "sensitivity: frequencies in rad/s, comma-separated");
+  const std::size_t before_arm = sim->get_options().size();
   add_sim_arm_options(*sim, o->arm);
-  sim->callback([o, &action] { action = [o] { return run_sim(*o); }; });
+  for (std::size_t i = before_arm; i < sim->get_options().size(); ++i)
+    o->arm_only.insert(sim->get_options()[i]->get_name());
+  sim->callback([o, sim, &action] {
+    for (const CLI::Option* option : sim->get_options())
+      if (option->count() > 0) o->given.push_back(option->get_name());
+    action = [o] { return run_sim(*o); };
+  });
 
   CLI::App* demo = app.add_subcommand("demo", "all experiments with Q = 0 and Q = 1");
-  demo->add_option("--config", o->config_path, "YAML rig configuration");
-  demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files");
-  demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})");
+  demo->add_option("--config", o->config_path, "YAML rig configuration")->check(non_empty_path());
+  demo->add_option("--out", o->out_dir, "folder for the CSV, SVG and index.html files")
+      ->check(non_empty_path());
+  demo->add_option("--q", o->q_choice, "also run a designed Q(s) (YAML with q_filter: {num, den})")
+      ->check(non_empty_path());
   demo->callback([o, &action] {
-    action = [o] { return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice); };
+    action = [o] {
+      return run_demo(load_rig(o->config_path), o->out_dir, o->q_choice, o->config_path);
+    };
   });
 }
 
