@@ -250,3 +250,13 @@ expect_exit(2 ${JTF} sim arm --config ${work}/arm_bad.yaml --csv ${work}/arm_bad
 if(NOT last_err MATCHES "arm.joints\\[1\\].gear_ratio: must be finite and > 0" OR EXISTS ${work}/arm_bad.csv)
   message(FATAL_ERROR "arm config: ${last_err}")
 endif()
+
+# ---- Wrong answers that look right: each is refused (or reported as what it is), never
+# printed as a plausible result ----
+# design-q: a chi frequency at or above the servo's Nyquist frequency (1e160 rad/s printed
+# "q_dB": -nan with exit 0).
+file(WRITE ${work}/far_freq_spec.yaml "H: {num: [-5.014, 578], den: [1, 35.59, 604]}\nG: {num: [-0.002, 0.226], den: [1, 9.523]}\nfreqs_rad_s: [1, 1e160]\n")
+expect_refusal("freqs_rad_s: 1e\\+160 rad/s: not below the servo's Nyquist frequency, 31415.9 rad/s" ${JTF} design-q --spec ${work}/far_freq_spec.yaml --out ${work}/Qfar.yaml)
+if(NOT last_out STREQUAL "" OR EXISTS ${work}/Qfar.yaml)
+  message(FATAL_ERROR "design-q printed or wrote for a refused frequency: ${last_out}")
+endif()

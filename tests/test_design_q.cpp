@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "common/constants.hpp"
@@ -245,6 +246,34 @@ TEST(DesignQ, RefusesAQTheServoRateCannotRealise) {
   const QDesign d = design_q(
       parse_design_spec(std::string(kReferenceSpec) + "W2: {num: [1e-5, 1e-9], den: [1e-4, 1]}\n"));
   EXPECT_LT(d.peak_gain_realised, kMaxQPeakGain);
+}
+
+// The chi table's frequencies lie below the servo's Nyquist frequency, pi rate_Hz: above it the
+// sampled Q cannot act, and far above it |s|^n overflowed (1e160, 1e200 and 1e308 rad/s printed
+// "q_dB": -nan with exit 0). The bound moves with rate_Hz; just below it the table is finite.
+TEST(DesignQ, RefusesChiFrequenciesAtOrAboveNyquist) {
+  for (const char* w : {"1e160", "1e200", "1e308", "31415.93"})
+    expect_rejected(std::string(kReferenceSpec) + "freqs_rad_s: [1, " + w + "]\n",
+                    "not below the servo's Nyquist frequency, 31415.9 rad/s");
+  expect_rejected(std::string(kReferenceSpec) + "rate_Hz: 100\nfreqs_rad_s: [315]\n",
+                  "freqs_rad_s: 315 rad/s: not below the servo's Nyquist frequency, 314.159");
+  const QDesign d =
+      design_q(parse_design_spec(std::string(kReferenceSpec) + "freqs_rad_s: [31415.9]\n"));
+  ASSERT_EQ(d.chi.size(), 1u);
+  EXPECT_TRUE(std::isfinite(d.chi[0].q_dB));
+  EXPECT_TRUE(std::isfinite(d.chi[0].q1_dB));
+  // Far above H's 24.6 rad/s poles |H| falls as 5.014 / w (its zero over s^2), so chi -> -1:
+  // |H - 1| is 0 dB to 20 log10(1 + 5.014 / w) = 1.4e-3 dB.
+  EXPECT_NEAR(d.chi[0].q1_dB, 0.0, 2e-3);
+}
+
+// No NaN reaches the JSON as text: a non-finite number there is an unchecked result and an
+// error, whatever produced it.
+TEST(DesignQ, JsonRefusesANonFiniteNumber) {
+  QDesign d = reference_design();
+  EXPECT_EQ(design_json(reference_spec(), d).find("nan"), std::string::npos);
+  d.chi[0].q_dB = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(design_json(reference_spec(), d), std::logic_error);
 }
 
 }  // namespace

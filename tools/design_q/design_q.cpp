@@ -77,8 +77,14 @@ QDesign design_q(const DesignSpec& spec, const HinfOptions& options) {
   d.weighted_norm_grid = weighted_norm(spec.h, spec.w1, spec.w2, d.q);
   d.weighted_norm_q0 = weighted_norm(spec.h, spec.w1, spec.w2, {{0.0}, {1.0}});
   d.weighted_norm_q1 = weighted_norm(spec.h, spec.w1, spec.w2, {{1.0}, {1.0}});
-  for (double w : spec.freqs_rad_s)
+  for (double w : spec.freqs_rad_s) {
     d.chi.push_back({w, dB(chi(spec.h, d.q, w)), 0.0, dB(chi(spec.h, {{1.0}, {1.0}}, w))});
+    // A frequency below Nyquist keeps |s|^n finite (spec.cpp); what is left is a chi of exactly
+    // zero (-inf dB) or coefficients so large that H or Q overflows there: an error, not -nan.
+    if (!std::isfinite(d.chi.back().q_dB) || !std::isfinite(d.chi.back().q1_dB))
+      throw InputError("freqs_rad_s: |chi| = |H Q - 1| at " + text(w) +
+                       " rad/s is not a finite number of dB (H or Q overflows there, or chi is 0)");
+  }
   d.sos = tustin(d.q, spec.rate_Hz);
   const double nyquist_rad_s = jtf::kPi * spec.rate_Hz;
   for (double w : spec.freqs_rad_s) {

@@ -1,6 +1,8 @@
 // The outputs of `jtf design-q`: the JSON on stdout and Q.yaml (design_q.hpp).
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 #include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
@@ -10,7 +12,11 @@
 namespace jtf::tools {
 namespace {
 
+// Every number of the JSON and of Q.yaml passes here: a NaN or an Inf is a result the design
+// did not check (design_q refuses them), never text such as "-nan".
 std::string num(double v, int digits = 12) {
+  if (!std::isfinite(v))
+    throw std::logic_error("design-q: a non-finite number reached the JSON (unchecked result)");
   char text[40];
   std::snprintf(text, sizeof text, "%.*g", digits, v);
   return text;

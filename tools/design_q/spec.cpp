@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "common/constants.hpp"
 #include "common/yaml_section.hpp"
 #include "firmware/config.hpp"
 #include "tools/design_q/weighted_norm.hpp"
@@ -18,6 +20,12 @@ namespace jtf::tools {
 namespace {
 
 using yaml::number;
+
+std::string shortest(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
 
 std::vector<double> numbers(const YAML::Node& n, const std::string& key) {
   return yaml::numbers(n, key);
@@ -105,8 +113,19 @@ DesignSpec parse_design_spec(const std::string& yaml_text) {
     if (spec.freqs_rad_s.size() > kMaxChiFrequencies)
       throw InputError("freqs_rad_s: at most " + std::to_string(kMaxChiFrequencies) +
                        " frequencies");
-    for (double w : spec.freqs_rad_s)
+    // The table is the disturbance reaching the rotor, chi = H Q - 1 (eq. 27), with the Q the
+    // servo runs at rate_Hz: above the Nyquist frequency pi rate_Hz the sampled Q cannot act
+    // (the same bound as `jtf sim sensitivity --freqs`). Below it (at most pi 50000 rad/s) the
+    // polynomials of order <= 8 stay far from overflow (|s|^8 < 4e41); far above it |s|^n
+    // overflowed and the table read -nan (1e160 rad/s with Q of order 2).
+    const double nyquist_rad_s = jtf::kPi * spec.rate_Hz;
+    for (double w : spec.freqs_rad_s) {
       if (!(w > 0.0)) throw InputError("freqs_rad_s: every frequency must be > 0");
+      if (!(w < nyquist_rad_s))
+        throw InputError("freqs_rad_s: " + shortest(w) +
+                         " rad/s: not below the servo's Nyquist frequency, " +
+                         shortest(nyquist_rad_s) + " rad/s (pi rate_Hz)");
+    }
   }
   if (trim(spec.h.den).size() + trim(spec.w1.den).size() + trim(spec.w2.den).size() == 3)
     throw InputError(

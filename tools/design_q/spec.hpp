@@ -5,7 +5,8 @@
 //   W1: {num, den}           or G: {num, den} (W1 = |G| / ||G||_inf made minimum phase)
 //   W2: {num, den}           default 0.01 (s/100 + 1)/(s/1e4 + 1); stable and bi-proper
 //   rate_Hz: 10000           the servo rate for the Tustin biquads (100 .. 50000, the servo's)
-//   freqs_rad_s: [...]       the frequencies of the chi table (at most kMaxChiFrequencies)
+//   freqs_rad_s: [...]       the frequencies of the chi table (at most kMaxChiFrequencies),
+//                            each in (0, pi rate_Hz): below the servo's Nyquist frequency
 #pragma once
 #include <string>
 #include <vector>
