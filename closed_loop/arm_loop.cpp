@@ -113,6 +113,7 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   if (start_offset_rad_.size() == n_) r.theta_rad += start_offset_rad_;
   if (!y.theta_rad.allFinite() || !y.theta_dot_rad_s.allFinite() || !y.tau_S_Nm.allFinite()) {
     result_.faults.push_back("not_finite");
+    result_.stopped_at_s = t;
     return false;
   }
   if (o.record_storage && o.controller == ArmControllerKind::kAdaptive) {
@@ -143,6 +144,7 @@ bool ArmControlLoop::step(std::int64_t k, const ArmMeasurement& y, Vec& tau_M) {
   }
   if (!tau_M.allFinite()) {
     result_.faults.push_back("not_finite");
+    result_.stopped_at_s = t;
     return false;
   }
   for (int i = 0; i < n_; ++i) {
@@ -183,10 +185,11 @@ void ArmControlLoop::start_from(const Vec& theta_rad) {
 
 ArmRunResult ArmControlLoop::finish() const {
   ArmRunResult res = result_;
+  res.joints = n_;
   if (saturated_) res.faults.push_back("torque_limit");
   const double steps = static_cast<double>(std::max<std::int64_t>(1, res.ticks));
   const double final_steps = static_cast<double>(std::max<std::int64_t>(1, final_steps_));
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n_ && !res.stopped_at_s; ++i) {
     res.rms_error_rad.push_back(std::sqrt(sum_sq_[static_cast<std::size_t>(i)] / steps));
     res.final_error_rad.push_back(std::sqrt(final_sq_[static_cast<std::size_t>(i)] / final_steps));
   }

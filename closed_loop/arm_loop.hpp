@@ -36,8 +36,8 @@ class ArmControlLoop {
 
   // The motor torques for control period k (k >= the previous step's k + 1; a skipped period,
   // e.g. a measurement that came too late, integrates the adaptation over the periods elapsed).
-  // false, with "not_finite" in the faults, when the measurement or the torques are not finite:
-  // the run must stop.
+  // false, with "not_finite" in the faults and stopped_at_s set, when the measurement or the
+  // torques are not finite: the run must stop (and finish() reports no error figures).
   bool step(std::int64_t k, const arm_control::ArmMeasurement& y, arm_control::Vec& tau_M_Nm);
 
   // The trajectory shifted to start at theta_rad (before the first step): a run that begins

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "closed_loop/arm_loop.hpp"
 #include "common/input_error.hpp"
@@ -13,6 +15,22 @@ namespace {
 
 using arm_control::ArmMeasurement;
 using arm_control::Vec;
+
+// At the trajectory's start the motors must hold the links' weight, tau_M = g(q) (eq. 20 at
+// rest): a weight beyond the torque limit (a payload of 1e9 kg needs 1e10 N·m) lets the arm fall
+// from the first period, and it ran to non-finite numbers.
+void check_arm_can_hold(const sim::ArmConfig& c, const Eigen::VectorXd& g_Nm, double limit_Nm) {
+  for (int i = 0; i < g_Nm.size(); ++i) {
+    if (std::abs(g_Nm(i)) <= limit_Nm) continue;
+    std::ostringstream why;
+    why << (c.payload_kg > 0.0 ? "arm.payload_kg"
+                               : "arm.joints[" + std::to_string(i) + "].link_mass_kg")
+        << ": the arm's weight needs " << std::abs(g_Nm(i)) << " N·m at joint " << i + 1
+        << " to hold it at the trajectory's start (g(q), payload " << c.payload_kg
+        << " kg), above the motors' torque limit of " << limit_Nm << " N·m: the arm cannot be held";
+    throw InputError(why.str());
+  }
+}
 
 }  // namespace
 
@@ -73,8 +91,11 @@ ArmRunResult run_arm(const sim::ArmConfig& arm_config, const ArmRunOptions& o) {
 
   sim::Arm arm(c);
   // At rest with the rotors (what the encoders read) on theta_d(0).
-  arm.set_rest(rest_links_for(arm, arm_reference(0.0, n, o.amplitude_rad).theta_rad +
-                                       Eigen::VectorXd::Constant(n, o.initial_error_rad)));
+  const Eigen::VectorXd q0 =
+      rest_links_for(arm, arm_reference(0.0, n, o.amplitude_rad).theta_rad +
+                              Eigen::VectorXd::Constant(n, o.initial_error_rad));
+  check_arm_can_hold(c, arm.link_gravity(q0), o.torque_limit_Nm);
+  arm.set_rest(q0);
   const double dt = loop.period_s();
   bool disturbed = false;
   const bool has_disturbance = o.payload_step_kg != 0.0 || o.tip_force_N[0] != 0.0 ||

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,12 @@ struct ArmTraceRow {
 };
 
 struct ArmRunResult {
-  std::vector<double> rms_error_rad, final_error_rad;  // per joint; final: the last 10 %
+  int joints = 0;
+  // Per joint; final: the last 10 % of the periods. Both empty when the run stopped (a
+  // measurement or a torque not finite, stopped_at_s): a run cut short has no whole-run RMS and
+  // no last 10 %, and the periods before the stop are not a result (the trace keeps them).
+  std::vector<double> rms_error_rad, final_error_rad;
+  std::optional<double> stopped_at_s;  // the time of the period at which the run stopped
   std::vector<ArmParamEstimate> params;
   double max_alpha_hat_ratio = 0.0;  // max |alpha_hat_i| / alpha_bar over the run (adaptive)
   double max_tau_M_Nm = 0.0;

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/yaml_section.hpp"
+#include "sim/arm/arm.hpp"
 
 namespace jtf::closed_loop {
 namespace {
@@ -59,6 +60,7 @@ sim::ArmConfig parse_arm_config(const std::string& yaml_text, const sim::ArmConf
   }
   top.finish();
   sim::validate(c);
+  const sim::Arm integrable(c);  // refuses an arm the sim cannot integrate (sim/arm/arm.hpp)
   return c;
 }
 

@@ -260,3 +260,14 @@ expect_refusal("freqs_rad_s: 1e\\+160 rad/s: not below the servo's Nyquist frequ
 if(NOT last_out STREQUAL "" OR EXISTS ${work}/Qfar.yaml)
   message(FATAL_ERROR "design-q printed or wrote for a refused frequency: ${last_out}")
 endif()
+# sim arm: an arm the sim cannot integrate, or one its motors cannot hold, is refused before the
+# run (each ran 0-244 periods to not_finite and printed errors of 0 with exit 0).
+foreach(arm_text "sensor_stiffness_Nm_per_rad: 1e300" "joints: [{rotor_inertia_kgm2: 1e-300}]" "joints: [{coulomb_Nm: 1e300}]")
+  file(WRITE ${work}/arm_stiff.yaml "arm: {${arm_text}}\n")
+  expect_refusal("arm.joints.*the sim cannot integrate this arm" ${JTF} sim arm --config ${work}/arm_stiff.yaml --csv ${work}/arm_stiff.csv)
+  if(NOT last_out STREQUAL "" OR EXISTS ${work}/arm_stiff.csv)
+    message(FATAL_ERROR "sim arm ran an arm it cannot integrate (${arm_text}): ${last_out}")
+  endif()
+endforeach()
+file(WRITE ${work}/arm_heavy.yaml "arm: {payload_kg: 1e9}\n")
+expect_refusal("arm.payload_kg: the arm's weight needs .* above the motors' torque limit of 2000" ${JTF} sim arm --config ${work}/arm_heavy.yaml)

@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "closed_loop/arm_loop.hpp"
 #include "closed_loop/arm_run.hpp"
+#include "common/input_error.hpp"
 #include "sim/arm/arm.hpp"
 
 namespace {
@@ -286,6 +289,52 @@ TEST(ArmRun, LearningTheTwistsHelpsWhenTheyAreWrong) {
   EXPECT_TRUE(jtf.faults.empty() && known.faults.empty() && learnt.faults.empty());
   for (std::size_t i = 0; i < 3; ++i)
     EXPECT_LT(learnt.final_error_rad[i], known.final_error_rad[i]);
+}
+
+// A weight the motors cannot hold at the trajectory's start is refused before the run: a payload
+// of 1e9 kg needs ~1e10 N·m (1e9 kg * 9.81 m/s^2 * the tip's lever of ~0.2-1 m) against the
+// 2000 N·m limit; it fell from the first period and stopped with not_finite after 244 periods,
+// reporting a final error of 0. A payload the limit holds runs (10 kg: ~100 N·m).
+TEST(ArmRun, RefusesAnArmTheMotorsCannotHold) {
+  jtf::sim::ArmConfig heavy;
+  heavy.payload_kg = 1e9;
+  try {
+    run_arm(heavy, options(ArmControllerKind::kJtf, 0.1));
+    FAIL() << "a 1e9 kg payload ran";
+  } catch (const jtf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("arm.payload_kg: the arm's weight needs", 0), 0u)
+        << e.what();
+  }
+  jtf::sim::ArmConfig held;
+  held.payload_kg = 10.0;
+  EXPECT_TRUE(run_arm(held, options(ArmControllerKind::kJtf, 0.1)).faults.empty());
+}
+
+// A run that stops (a measurement not finite) has no error figures: not the RMS of the periods
+// before the stop, which read as a perfect run (0 after 0 or 1 periods), but none, with the
+// time it stopped at. A whole run has both.
+TEST(ArmRun, ARunThatStoppedReportsNoErrorFigures) {
+  const jtf::sim::ArmConfig arm;
+  const ArmRunOptions o = options(ArmControllerKind::kJtf, 1.0);
+  jtf::closed_loop::ArmControlLoop loop(arm, o, 1000);
+  const int n = 3;
+  jtf::arm_control::ArmMeasurement y{Eigen::VectorXd::Constant(n, 0.3), Eigen::VectorXd::Zero(n),
+                                     Eigen::VectorXd::Zero(n)};
+  jtf::arm_control::Vec tau(n);
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(loop.step(k, y, tau));
+  y.theta_rad(1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(loop.step(5, y, tau));
+  const ArmRunResult r = loop.finish();
+  EXPECT_TRUE(r.rms_error_rad.empty());
+  EXPECT_TRUE(r.final_error_rad.empty());
+  ASSERT_TRUE(r.stopped_at_s.has_value());
+  EXPECT_DOUBLE_EQ(*r.stopped_at_s, 5 * loop.period_s());
+  EXPECT_EQ(r.ticks, 5);
+  EXPECT_EQ(r.faults, std::vector<std::string>{"not_finite"});
+  const ArmRunResult whole = run_arm(arm, options(ArmControllerKind::kJtf, 0.1));
+  EXPECT_EQ(whole.rms_error_rad.size(), 3u);
+  EXPECT_EQ(whole.final_error_rad.size(), 3u);
+  EXPECT_FALSE(whole.stopped_at_s.has_value());
 }
 
 }  // namespace

@@ -62,4 +62,39 @@ TEST(ArmYaml, BadInputNamesTheDottedKey) {
   EXPECT_EQ(error_of("arm: {max_step_s: 1e-12}"), "arm.max_step_s: must be within [1e-6, 1e-2] s");
 }
 
+// An arm the fixed-step RK4 cannot integrate is refused when read, as the single joint's rig is
+// (sim::Plant's check): each of these ran 0 or 1 periods and printed rms and final errors of 0
+// with the fault not_finite. The fastest mode of the arm linearised at rest, times max_step_s,
+// must be at most sim::kMaxModeStep = 2 (RK4 is stable to 2.6). Each case's mode by hand:
+// k_z = 1e300 on the 1 kg m^2 rotor: sqrt(k_z / 1) = 1e150 /s; a rotor of n^2 J = 1e-298 kg m^2
+// on 2.4e5 N·m/rad: 5e151 /s; Coulomb friction 1e300 N·m has the slope F_c / v_s = 1e302
+// N·m·s/rad at rest: a rate of 1e302 /s on the 1 kg m^2 rotor; a gear ratio of 1e-300 makes
+// n^2 J underflow to 0; a link 1e300 m long has an inertia m a^2 beyond a double.
+TEST(ArmYaml, RefusesAnArmTheSimCannotIntegrate) {
+  for (const char* yaml : {"arm: {sensor_stiffness_Nm_per_rad: 1e300}",
+                           "arm: {joints: [{rotor_inertia_kgm2: 1e-300}, {}, {}]}",
+                           "arm: {joints: [{coulomb_Nm: 1e300}, {}, {}]}",
+                           "arm: {joints: [{gear_ratio: 1e-300}, {}, {}]}",
+                           "arm: {joints: [{}, {length_m: -1e300}, {}]}"}) {
+    const std::string error = error_of(yaml);
+    EXPECT_NE(error.find("the sim cannot integrate this arm"), std::string::npos)
+        << yaml << ": " << error;
+    EXPECT_EQ(error.rfind("arm.joints", 0), 0u) << error;  // the key first
+  }
+  // The culprit joint is named: joint 1 carries the light rotor.
+  EXPECT_EQ(error_of("arm: {joints: [{}, {rotor_inertia_kgm2: 1e-300}, {}]}")
+                .rfind("arm.joints[1]: the sim cannot integrate this arm: its fastest mode", 0),
+            0u);
+  // The default arm's fastest mode is its links on the sensors' springs at q = 0, where M_L's
+  // smallest eigenvalue is 0.179 kg m^2: sqrt(k_z (1 / 0.179 + 1 / (n^2 J = 1))) = 1.26e3 /s
+  // (1.23e3 with the rotors' coupling D). So max_step_s may reach 2 / 1.23e3 = 1.62e-3 s: 1e-4
+  // and 1.5e-3 s pass (1e-3 s runs agree with 1e-4 s to 1 %), 1.7e-3 and 1e-2 s are refused.
+  EXPECT_EQ(error_of("arm: {max_step_s: 1e-4}"), "(accepted)");
+  EXPECT_EQ(error_of("arm: {max_step_s: 1.5e-3}"), "(accepted)");
+  for (const char* step : {"1.7e-3", "1e-2"})
+    EXPECT_NE(error_of(std::string("arm: {max_step_s: ") + step + "}").find("times arm.max_step_s"),
+              std::string::npos)
+        << step;
+}
+
 }  // namespace

@@ -1,13 +1,17 @@
 #include "sim/arm/arm.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <kdl/frames.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
+#include <sstream>
 #include <vector>
 
+#include "common/constants.hpp"
 #include "common/input_error.hpp"
+#include "sim/random.hpp"
 
 namespace jtf::sim {
 namespace {
@@ -61,6 +65,80 @@ Arm::Arm(const ArmConfig& config) : config_(config) {
   build_chain();
   x_ = Eigen::VectorXd::Zero(4 * n_);
   tau_M_ = Eigen::VectorXd::Zero(n_);
+  check_integrable();
+}
+
+namespace {
+
+// The modes of the arm linearised at rest at link angles q (theta = q, nothing moving): central
+// differences of the state derivative, each coordinate moved by 1e-7 of its unit (rad, rad/s and,
+// for the rotor momenta w = J omega_z, the momentum of theta' = 1e-7 rad/s, J n 1e-7). At rest
+// the Coulomb friction's slope F_c / v_s is at its largest.
+template <typename Derivative>
+Eigen::MatrixXd linearised(const Derivative& derivative, const Eigen::VectorXd& q,
+                           const Eigen::VectorXd& momentum_unit) {
+  const auto n = q.size();
+  const auto m = 4 * n;
+  Eigen::VectorXd rest = Eigen::VectorXd::Zero(m);
+  rest.segment(0, n) = q;
+  rest.segment(2 * n, n) = q;
+  Eigen::MatrixXd A(m, m);
+  for (Eigen::Index c = 0; c < m; ++c) {
+    const double delta = 1e-7 * (c < 3 * n ? 1.0 : momentum_unit(c - 3 * n));
+    Eigen::VectorXd up = rest, down = rest;
+    up(c) += delta;
+    down(c) -= delta;
+    A.col(c) = (derivative(up) - derivative(down)) / (2.0 * delta);
+  }
+  return A;
+}
+
+}  // namespace
+
+void Arm::check_integrable() const {
+  // At q = 0 and at 15 configurations drawn from a fixed seed (M_L(q) and D(q), and with them the
+  // link-side modes, change with q: on the default arm the fastest mode ranges over 0.8-1.26e3 /s,
+  // fastest at q = 0).
+  const auto derivative_of = [this](const Eigen::VectorXd& x) { return derivative(x); };
+  const Eigen::VectorXd momentum_unit = rotor_inertia_.cwiseProduct(gear_ratio_);
+  Rng rng(0x6d6f646573ull);  // "modes"
+  double rate = 0.0;
+  Eigen::Index rate_at = 0;  // the mode's largest angle: q_i (< n) or theta_i (>= n)
+  for (int sample = 0; sample < 16; ++sample) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n_);
+    if (sample > 0)
+      for (int i = 0; i < n_; ++i) q(i) = kPi * (2.0 * rng.uniform() - 1.0);
+    const Eigen::MatrixXd A = linearised(derivative_of, q, momentum_unit);
+    if (!A.allFinite() || !link_mass_matrix(q).allFinite() || !link_gravity(q).allFinite())
+      throw InputError(
+          "arm.joints: the sim cannot integrate this arm: its equations of motion at rest are "
+          "not finite (a length, mass or inertia whose products overflow a double, or a rotor "
+          "n^2 J, gear ratio or stiffness beyond a double's range once combined)");
+    const Eigen::EigenSolver<Eigen::MatrixXd> modes(A, true);
+    Eigen::Index fastest = 0;
+    const double r = modes.eigenvalues().cwiseAbs().maxCoeff(&fastest);
+    if (r <= rate) continue;
+    rate = r;
+    const Eigen::VectorXcd v = modes.eigenvectors().col(fastest);
+    Eigen::VectorXd angles(2 * n_);
+    angles << v.segment(0, n_).cwiseAbs(), v.segment(2 * n_, n_).cwiseAbs();
+    angles.maxCoeff(&rate_at);
+  }
+  if (rate * config_.max_step_s <= kMaxModeStep) return;
+  const int joint = static_cast<int>(rate_at % n_);
+  const ArmJointConfig& j = config_.joints[static_cast<std::size_t>(joint)];
+  std::ostringstream why;
+  why << "arm.joints[" << joint << "]: the sim cannot integrate this arm: its fastest mode, "
+      << rate << " /s (mostly joint " << joint + 1 << "'s " << (rate_at < n_ ? "link" : "rotor")
+      << "), times arm.max_step_s = " << config_.max_step_s << " s is " << rate * config_.max_step_s
+      << ", above " << kMaxModeStep << " (RK4 is stable to 2.6) [joint " << joint + 1
+      << ": rotor n^2 J = " << j.gear_ratio * j.gear_ratio * j.rotor_inertia_kgm2
+      << " kg m^2 (gear_ratio " << j.gear_ratio << ", rotor_inertia_kgm2 " << j.rotor_inertia_kgm2
+      << "), friction viscous_Nms_per_rad " << j.viscous_Nms_per_rad << " + coulomb_Nm / v_s "
+      << j.coulomb_Nm / config_.coulomb_velocity_rad_s
+      << " N·m·s/rad; arm.sensor_stiffness_Nm_per_rad " << config_.sensor_stiffness_Nm_per_rad
+      << ", arm.sensor_damping_Nms_per_rad " << config_.sensor_damping_Nms_per_rad << "]";
+  throw InputError(why.str());
 }
 
 Arm::~Arm() = default;

@@ -26,9 +26,19 @@
 
 namespace jtf::sim {
 
+// The largest |lambda| h of the linearised arm's modes that the RK4 sub-step h = max_step_s is
+// allowed. RK4's stability region |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1 holds every z of the
+// left half-plane with |z| <= 2.6 (2.78 on the negative real axis, 2 sqrt 2 on the imaginary
+// one); 2 keeps a factor 1.3 for the configurations between those sampled. The default arm's
+// fastest mode, 1.2e3 /s (the lightest link on its 2.4e5 N·m/rad sensor), allows max_step_s up to
+// 1.6e-3 s (its 1e-3 s runs agree with 1e-4 s to 1 %).
+inline constexpr double kMaxModeStep = 2.0;
+
 class Arm {
  public:
-  explicit Arm(const ArmConfig& config);  // validates; throws jtf::InputError
+  // Validates, and refuses an arm the fixed-step RK4 cannot integrate (check_integrable below);
+  // throws jtf::InputError.
+  explicit Arm(const ArmConfig& config);
   ~Arm();
 
   int joints() const { return n_; }
@@ -67,6 +77,9 @@ class Arm {
  private:
   struct Kinematics;  // e_i, D and dD/dq at one q
   void build_chain();
+  // The arm linearised at rest at q = theta = 0 and at 15 other configurations: every entry
+  // finite, and its fastest mode |lambda| times max_step_s at most kMaxModeStep.
+  void check_integrable() const;
   Kinematics kinematics(const Eigen::VectorXd& q) const;
   Eigen::VectorXd derivative(const Eigen::VectorXd& x) const;
   Eigen::VectorXd theta_dot_of(const Eigen::VectorXd& x, const Eigen::MatrixXd& D) const;

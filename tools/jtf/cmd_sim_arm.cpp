@@ -18,7 +18,9 @@ namespace {
 using closed_loop::ArmControllerKind;
 using closed_loop::ArmRunResult;
 
+// null when there is no figure (a run that stopped: ArmRunResult::stopped_at_s).
 std::string json_list(const std::vector<double>& v) {
+  if (v.empty()) return "null";
   std::ostringstream out;
   out.precision(6);
   out << "[";
@@ -45,12 +47,14 @@ std::string arm_json(const std::string& controller, double seconds, const ArmRun
       << ", \"faults\": [";
   for (std::size_t i = 0; i < r.faults.size(); ++i)
     out << (i ? ", " : "") << "\"" << r.faults[i] << "\"";
-  out << "]" << extra_fields << "}";
+  out << "]";
+  if (r.stopped_at_s) out << ", \"stopped_at_s\": " << *r.stopped_at_s;
+  out << extra_fields << "}";
   return out.str();
 }
 
 void write_arm_csv(const ArmRunResult& r, std::ostream& out) {
-  const std::size_t n = r.rms_error_rad.size();
+  const auto n = static_cast<std::size_t>(r.joints);
   std::vector<std::string> names{"t"};
   std::vector<std::vector<double>> columns(1 + 4 * n);
   for (const char* q : {"theta_d", "theta", "tau_M", "alpha_hat"})
@@ -69,7 +73,7 @@ void write_arm_csv(const ArmRunResult& r, std::ostream& out) {
 }
 
 void write_arm_svg(const ArmRunResult& r, std::ostream& out, const std::string& title) {
-  const std::size_t n = r.rms_error_rad.size();
+  const auto n = static_cast<std::size_t>(r.joints);
   std::vector<double> t;
   Panel err{"error [rad]", {}}, tau{"tau_M [N·m]", {}}, alpha{"alpha_hat", {}};
   for (std::size_t i = 0; i < n; ++i) {
@@ -154,7 +158,7 @@ int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double s
   if (csv) csv->commit();
   if (svg) svg->commit();
   std::cout << json << std::endl;
-  return 0;
+  return r.stopped_at_s ? 1 : 0;  // a run that stopped is no result (the JSON says where)
 }
 
 }  // namespace jtf::tools

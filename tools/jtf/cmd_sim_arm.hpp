@@ -33,8 +33,9 @@ struct SimArmOptions {
 void add_sim_arm_options(CLI::App& sim, SimArmOptions& o);
 
 // The one JSON line of an arm run (jtf sim arm, jtf arm --can): controller, seconds,
-// rms_error_rad, final_error_rad, params, max_alpha_hat_ratio, max_tau_M_Nm, ticks, faults, then
-// `extra_fields` (", \"key\": value" pairs) if any.
+// rms_error_rad, final_error_rad (null for a run that stopped), params, max_alpha_hat_ratio,
+// max_tau_M_Nm, ticks, faults, stopped_at_s (only for a run that stopped), then `extra_fields`
+// (", \"key\": value" pairs) if any.
 std::string arm_json(const std::string& controller, double seconds,
                      const closed_loop::ArmRunResult& r, const std::string& extra_fields = "");
 // The trace: one CSV column per joint and quantity (t, theta_d_i, theta_i, tau_M_i, alpha_hat_i),
@@ -45,6 +46,8 @@ void write_arm_svg(const closed_loop::ArmRunResult& r, std::ostream& out, const 
 closed_loop::ArmControllerKind arm_controller_kind(const std::string& name);
 
 // config_path "" (the default arm), seconds 0 (10 s), no seed (1); csv/svg "" for none.
+// Returns 1 (the JSON printed, its error figures null) for a run that stopped on a non-finite
+// measurement or torque, else 0.
 int run_sim_arm(const SimArmOptions& o, const std::string& config_path, double seconds,
                 std::optional<std::uint64_t> seed, const std::string& csv_path,
                 const std::string& svg_path);
