@@ -43,9 +43,9 @@ arm_control::SensorCalibration true_calibration(const sim::ArmConfig& arm) {
 namespace {
 
 // The estimates the adaptation starts from: the model's rotor parameters with the nominal
-// sensor calibration, alpha_hat at options.alpha_hat0 (NaN: 1 / (1 + gain_error)).
+// sensor calibration, alpha_hat at options.alpha_hat0 (unset: 1 / (1 + gain_error)).
 double alpha_hat0_of(const ArmRunOptions& o) {
-  return std::isnan(o.alpha_hat0) ? 1.0 / (1.0 + o.gain_error) : o.alpha_hat0;
+  return o.alpha_hat0.value_or(1.0 / (1.0 + o.gain_error));
 }
 
 Params initial_estimates(const arm_control::RotorModel& model, const ArmRunOptions& o) {

@@ -52,7 +52,7 @@ void check_arm_run_options(const ArmRunOptions& o) {
     bad("--twist-error", "must be in [0, 1] rad");
   if (!(o.adaptive.alpha_bar > 0.0 && std::isfinite(o.adaptive.alpha_bar)))
     bad("--alpha-bar", "must be finite and > 0");
-  if (!std::isnan(o.alpha_hat0) && !(std::abs(o.alpha_hat0) <= 10.0))
+  if (o.alpha_hat0 && !(std::abs(*o.alpha_hat0) <= 10.0))  // NaN too: a value, not "unset"
     bad("--alpha-hat0", "must be within [-10, 10]");
   if (!(std::abs(o.initial_error_rad) <= 1.0)) bad("initial_error_rad", "must be within 1 rad");
   if (!(o.payload_step_kg >= 0.0 && o.payload_step_kg <= 1000.0))

@@ -41,11 +41,11 @@ struct ArmRunOptions {
   arm_control::PdGains pd;
   arm_control::JtfGains jtf;
   arm_control::AdaptiveGains adaptive;
-  // adaptive: alpha_hat_i at the start. NaN (the default): the lowest gain the sensors may have,
+  // adaptive: alpha_hat_i at the start. Unset (the default): the lowest gain the sensors may have,
   // 1 / (1 + gain_error), so the torque fed back is never over-estimated at the start: on the
   // default arm eq. 24 allows alpha_hat / alpha only up to 1 / sigma(R) = 1.058 (the base joint),
   // and plain JTF's alpha_hat = 1 with a sensor gain 6 % too high already breaks it.
-  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> alpha_hat0;
   // Disturbances d(t) from disturbance_start_s on: a payload added at the tip, a force on it
   // (base coordinates).
   double payload_step_kg = 0.0;

@@ -271,3 +271,7 @@ foreach(arm_text "sensor_stiffness_Nm_per_rad: 1e300" "joints: [{rotor_inertia_k
 endforeach()
 file(WRITE ${work}/arm_heavy.yaml "arm: {payload_kg: 1e9}\n")
 expect_refusal("arm.payload_kg: the arm's weight needs .* above the motors' torque limit of 2000" ${JTF} sim arm --config ${work}/arm_heavy.yaml)
+# --alpha-hat0 nan is a value, refused (NaN was the option's "unset" and the run took the default),
+# in jtf sim arm and, before any bus is opened, in jtf arm --can.
+expect_refusal("--alpha-hat0: must be within \\[-10, 10\\]" ${JTF} sim arm --controller adaptive --seconds 0.05 --alpha-hat0 nan)
+expect_refusal("--alpha-hat0: must be within \\[-10, 10\\]" ${JTF} arm --can vcan0 --controller adaptive --alpha-hat0 nan)

@@ -337,4 +337,30 @@ TEST(ArmRun, ARunThatStoppedReportsNoErrorFigures) {
   EXPECT_FALSE(whole.stopped_at_s.has_value());
 }
 
+// --alpha-hat0 unset starts alpha_hat at 1 / (1 + gain_error); a NaN is a value like any other
+// and refused (NaN was the option's "unset" placeholder, so --alpha-hat0 nan passed and ran with
+// the default).
+TEST(ArmRun, AlphaHat0NanIsRefusedNotTakenForUnset) {
+  ArmRunOptions o = options(ArmControllerKind::kAdaptive, 0.1, 0.3);
+  EXPECT_NO_THROW(jtf::closed_loop::check_arm_run_options(o));
+  o.alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
+  try {
+    jtf::closed_loop::check_arm_run_options(o);
+    FAIL() << "--alpha-hat0 nan accepted";
+  } catch (const jtf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--alpha-hat0: must be within [-10, 10]");
+  }
+  // Unset, the estimates start at 1 / (1 + 0.3) (nominal sensors: alpha_hat's truth is 1).
+  o.alpha_hat0.reset();
+  jtf::closed_loop::ArmControlLoop loop(jtf::sim::ArmConfig{}, o, 100);
+  const ArmRunResult r = loop.finish();
+  int alphas = 0;
+  for (const auto& p : r.params)
+    if (p.name == "alpha") {
+      EXPECT_DOUBLE_EQ(p.estimate, 1.0 / 1.3) << "joint " << p.joint;
+      ++alphas;
+    }
+  EXPECT_EQ(alphas, 3);
+}
+
 }  // namespace

@@ -24,7 +24,7 @@ void add_arm_command(CLI::App& app, Action& action) {
     std::string interface, config_path, csv_path, svg_path, controller = "jtf",
                                                             telemetry = "compact";
     double seconds = 10.0, rate_Hz = 1000.0, gain_error = 0.0, alpha_bar = 2.0;
-    double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
+    std::optional<double> alpha_hat0;  // unset: 1 / (1 + gain error)
     bool no_projection = false, adapt_twists = false;
     double twist_error_rad = 0.0;
     ArmBusOptions bus;

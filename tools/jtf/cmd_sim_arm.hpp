@@ -22,10 +22,10 @@ struct SimArmOptions {
   double twist_error_rad = 0.0;  // the controllers' twists off by up to this
   bool adapt_twists = false;     // adaptive: learn the twists too (n <= 3)
   double gamma_twist = arm_control::AdaptiveGains{}.gamma_twist;
-  double alpha_bar = 2.0;                                        // eq. 25's bound on |alpha_hat_i|
-  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();  // NaN: 1 / (1 + gain_error)
-  double payload_step_kg = 0.0;                                  // added at half the run
-  std::vector<double> tip_force_N;  // FX,FY,FZ on the tip from half the run
+  double alpha_bar = 2.0;            // eq. 25's bound on |alpha_hat_i|
+  std::optional<double> alpha_hat0;  // unset: 1 / (1 + gain_error)
+  double payload_step_kg = 0.0;      // added at half the run
+  std::vector<double> tip_force_N;   // FX,FY,FZ on the tip from half the run
 };
 
 // Registers --controller, --gain-error, --offset-error, --no-projection, --alpha-bar,
