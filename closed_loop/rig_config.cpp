@@ -362,23 +362,30 @@ RigConfig load_rig_config(const std::string& path, const RigConfig& base) {
   return parse_rig_config(yaml::read_file(path), base);
 }
 
-ContinuousTf parse_q_choice(const std::string& choice) {
+void apply_q_choice(RigConfig& rig, const std::string& choice) {
   ContinuousTf tf;
-  double prewarp = 0.0;
+  double prewarp = 0.0;  // --q replaces the whole q_filter: no pre-warp unless the file has one
   if (choice == "off" || choice == "one") {
     read_q_filter(YAML::Node(choice), "--q", tf, prewarp);
-    return tf;
-  }
-  if (!std::ifstream(choice))
-    throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
-  const YAML::Node root = yaml::parse(yaml::read_file(choice), choice);
-  if (root.IsMap() && root["q_filter"]) {
-    // A file from jtf design-q may carry more keys (gamma, sos, ...): only q_filter is read.
-    read_q_filter(root["q_filter"], choice + ": q_filter", tf, prewarp);
   } else {
-    read_q_filter(root, choice, tf, prewarp);
+    if (!std::ifstream(choice))
+      throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
+    const YAML::Node root = yaml::parse(yaml::read_file(choice), choice);
+    // A file from jtf design-q may carry more keys (gamma, sos, ...): only q_filter is read, by
+    // the reader of --config's q_filter.
+    if (root.IsMap() && root["q_filter"])
+      read_q_filter(root["q_filter"], choice + ": q_filter", tf, prewarp);
+    else
+      read_q_filter(root, choice, tf, prewarp);
   }
-  return tf;
+  rig.servo.q_filter = tf;
+  rig.servo.q_prewarp_rad_s = prewarp;
+}
+
+ContinuousTf parse_q_choice(const std::string& choice) {
+  RigConfig rig;
+  apply_q_choice(rig, choice);
+  return rig.servo.q_filter;
 }
 
 }  // namespace jtf::closed_loop

@@ -48,8 +48,12 @@ sim::PlantConfig dynamometer_plant(const RigConfig& rig);
 RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base);
 RigConfig load_rig_config(const std::string& path, const RigConfig& base);
 
-// --q: "off" (Q = 0), "one" (Q = 1) or a YAML file holding q_filter: {num, den} (what
-// jtf design-q writes) or a bare {num, den}. Throws ConfigError.
+// --q: "off" (Q = 0), "one" (Q = 1) or a YAML file holding q_filter: {num, den[, prewarp_rad_s]}
+// (what jtf design-q writes) or a bare {num, den[, prewarp_rad_s]}, read as --config's q_filter
+// is. Puts Q(s) and its pre-warp (0 when the file has none) into rig.servo; check_rig_config
+// checks them. Throws ConfigError.
+void apply_q_choice(RigConfig& rig, const std::string& choice);
+// Q(s) of a --q choice alone (its pre-warp dropped: for a rig, use apply_q_choice).
 ContinuousTf parse_q_choice(const std::string& choice);
 
 // Final checks of a merged config (plant and servo); throws ConfigError naming the key.

@@ -275,3 +275,15 @@ expect_refusal("arm.payload_kg: the arm's weight needs .* above the motors' torq
 # in jtf sim arm and, before any bus is opened, in jtf arm --can.
 expect_refusal("--alpha-hat0: must be within \\[-10, 10\\]" ${JTF} sim arm --controller adaptive --seconds 0.05 --alpha-hat0 nan)
 expect_refusal("--alpha-hat0: must be within \\[-10, 10\\]" ${JTF} arm --can vcan0 --controller adaptive --alpha-hat0 nan)
+# sim payload --q FILE honours the file's q_filter pre-warp as --config does: a refused pre-warp
+# is refused either way (through --q it was ignored, exit 0), a good one gives the same JSON.
+file(WRITE ${work}/q_badwarp.yaml "q_filter: {num: [100], den: [1, 100], prewarp_rad_s: 1e9}\n")
+expect_refusal("q_filter: pre-warp frequency" ${JTF} sim payload --seconds 1 --q ${work}/q_badwarp.yaml)
+expect_refusal("q_filter: pre-warp frequency" ${JTF} sim payload --seconds 1 --config ${work}/q_badwarp.yaml)
+file(WRITE ${work}/q_warp.yaml "q_filter: {num: [3000], den: [1, 3000], prewarp_rad_s: 30000}\n")
+expect_exit(0 ${JTF} sim payload --seconds 1 --q ${work}/q_warp.yaml)
+set(through_q "${last_out}")
+expect_exit(0 ${JTF} sim payload --seconds 1 --config ${work}/q_warp.yaml)
+if(NOT through_q STREQUAL last_out)
+  message(FATAL_ERROR "--q and --config differ for one pre-warped Q:\n${through_q}\n${last_out}")
+endif()

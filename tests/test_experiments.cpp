@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <complex>
+#include <filesystem>
+#include <fstream>
 
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
@@ -145,6 +147,35 @@ TEST(Experiments, JsonRefusesNonFiniteResults) {
   r.freq_rad_s = {1.0};
   r.magnitude_rad_per_Nm = {INFINITY};
   EXPECT_THROW(to_json(r), ConfigError);
+}
+
+// --q FILE reads the file's q_filter as --config reads it, pre-warp included: the same Q with
+// prewarp_rad_s gives the same run either way, bit for bit (--q dropped the pre-warp: its run was
+// the plain Tustin one), and a pre-warp the servo refuses (at or above Nyquist, pi 1e4 rad/s) is
+// refused through --q as through --config (it was ignored).
+TEST(Payload, QFileHonoursItsPrewarpAsConfigDoes) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::temp_directory_path() / "jtf_test_q_prewarp.yaml";
+  const std::string text = "q_filter: {num: [3000], den: [1, 3000], prewarp_rad_s: 30000}\n";
+  std::ofstream(file) << text;
+  RigConfig through_q = default_rig_config();
+  apply_q_choice(through_q, file.string());
+  EXPECT_EQ(through_q.servo.q_prewarp_rad_s, 30000.0);
+  const RigConfig through_config = parse_rig_config(text, default_rig_config());
+  ExperimentOptions o;
+  o.seconds = 1.0;
+  EXPECT_EQ(run_experiment("payload", through_q, o).rms_error_rad,
+            run_experiment("payload", through_config, o).rms_error_rad);
+  // --q one after a pre-warped --config: Q = 1 and no pre-warp (--q replaces the whole q_filter).
+  RigConfig one = through_config;
+  apply_q_choice(one, "one");
+  EXPECT_EQ(one.servo.q_prewarp_rad_s, 0.0);
+
+  std::ofstream(file) << "q_filter: {num: [3000], den: [1, 3000], prewarp_rad_s: 1e9}\n";
+  RigConfig bad = default_rig_config();
+  apply_q_choice(bad, file.string());
+  EXPECT_THROW(check_rig_config(bad), ConfigError);
+  fs::remove(file);
 }
 
 }  // namespace

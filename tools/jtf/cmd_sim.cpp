@@ -64,7 +64,7 @@ void write_plot(const ExperimentResult& r, std::ostream& out, const std::string&
 }
 
 RigConfig rig_with_q(RigConfig rig, const std::string& q) {
-  rig.servo.q_filter = parse_q_choice(q);
+  apply_q_choice(rig, q);  // Q(s) and its pre-warp, read as --config's q_filter
   check_rig_config(rig);
   return rig;
 }
