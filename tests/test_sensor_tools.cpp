@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/constants.hpp"
+#include "sim/random.hpp"
 #include "sim/sensor_rigs.hpp"
 #include "tools/lib/csv.hpp"
 #include "tools/lib/input_error.hpp"
@@ -95,6 +96,29 @@ TEST(Modal, RejectsTooFewSamplesAndBadInertia) {
   const std::vector<double> signal(3200, 0.0);
   EXPECT_THROW(modal_analysis(signal, 3200.0, -1.0), InputError);
   EXPECT_THROW(modal_analysis(signal, 3200.0, 0.24), InputError);  // silence: no peaks
+}
+
+// A signal without modes gives none: a constant 0.01 V (3200 samples; the mean's rounding left a
+// constant residue whose window sidelobes read as modes at 9 and 15 Hz) and white noise alone
+// (1 mV RMS on 0.01 V: its largest bin stands ~3x its median, below kModePeakOverFloor = 5).
+// The hammer's own modes stand 890x and 21x above its floor (the tests above).
+TEST(Modal, AConstantOrNoiseOnlySignalHasNoModes) {
+  const auto expect_no_modes = [](const std::vector<double>& v, const char* what) {
+    try {
+      modal_analysis(v, 3200.0, 0.24);
+      FAIL() << what << ": modes found";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("above the spectrum's noise floor"), std::string::npos)
+          << e.what();
+    }
+  };
+  expect_no_modes(std::vector<double>(3200, 0.01), "constant");
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {  // each a false alarm at 2.4e-5
+    jtf::sim::Rng rng(seed);
+    std::vector<double> noise(3200);
+    for (double& x : noise) x = 0.01 + 1e-3 * rng.gaussian();
+    expect_no_modes(noise, "noise");
+  }
 }
 
 // Eq. 4 and Table 1: eta = sensitivity x torsional stiffness.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <sstream>
 #include <unsupported/Eigen/FFT>
 
 #include "common/constants.hpp"
@@ -159,13 +160,15 @@ std::vector<Mode> modal_analysis(const std::vector<double>& output, double fs, d
     throw InputError("hammer test: " + std::to_string(output.size()) + " samples, the " +
                      std::to_string(window_s) + " s window needs " + std::to_string(n));
   // Hamming window on the mean-free signal, zero-padded 8x so the parabola sits on a fine grid.
+  // The mean is taken of the differences from the first sample, exact for a constant signal: a
+  // mean's rounding left a constant residue whose window sidelobes read as two modes.
   double mean = 0.0;
-  for (std::size_t i = 0; i < n; ++i) mean += output[i] / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) mean += (output[i] - output[0]) / static_cast<double>(n);
   const std::size_t padded = 8 * n;
   std::vector<double> x(padded, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     x[i] =
-        (output[i] - mean) *
+        (output[i] - output[0] - mean) *
         (0.54 - 0.46 * std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n - 1)));
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spectrum;
@@ -181,15 +184,33 @@ std::vector<Mode> modal_analysis(const std::vector<double>& output, double fs, d
     if (magnitude[k] > magnitude[k - 1] && magnitude[k] >= magnitude[k + 1]) peaks.push_back(k);
   std::sort(peaks.begin(), peaks.end(),
             [&](std::size_t a, std::size_t b) { return magnitude[a] > magnitude[b]; });
+  // A mode stands above the noise floor: the median of |X(f)| over the band searched. For white
+  // noise |X| is Rayleigh (median sigma sqrt(2 ln 2)), so P(|X| > F median) = 2^(-F^2); with
+  // F = kModePeakOverFloor = 5 the chance that noise alone puts a peak there anywhere in the
+  // ~n/2 = 800 independent bins of the 0.5 s window at 3.2 kHz is 800 2^-25 = 2.4e-5. The
+  // simulated hammer's modes stand 890x (torsion) and 21x (bending) above it: the floor there
+  // is mostly the torsion mode's skirt.
+  std::vector<double> band(magnitude.begin() + 24, magnitude.end());
+  std::nth_element(band.begin(), band.begin() + static_cast<std::ptrdiff_t>(band.size() / 2),
+                   band.end());
+  const double floor = band[band.size() / 2];
   std::vector<std::size_t> modes;
   for (std::size_t k : peaks) {
+    if (!(magnitude[k] > kModePeakOverFloor * floor)) break;  // sorted: the rest are lower
     bool separate = true;
     for (std::size_t m : modes) separate = separate && (k > m + 16 || m > k + 16);
     if (separate) modes.push_back(k);
     if (modes.size() == 2) break;
   }
-  if (modes.size() < 2 || magnitude[modes[1]] < 1e-3 * magnitude[modes[0]])
-    throw InputError("hammer test: fewer than two spectral peaks (torsion and bending)");
+  if (modes.size() < 2) {
+    std::ostringstream why;
+    why << "hammer test: " << modes.size()
+        << " spectral peaks stand 5x (14 dB) above the spectrum's noise floor (its median, "
+        << floor << ") between " << 3.0 / window_s << " Hz (above the window's DC lobe) and "
+        << 0.5 * fs << " Hz; the analysis needs two (torsion and bending): a constant or "
+        << "noise-only signal has no modes";
+    throw InputError(why.str());
+  }
   std::vector<Mode> result;
   for (std::size_t i = 0; i < 2; ++i) {
     const std::size_t k = modes[i];

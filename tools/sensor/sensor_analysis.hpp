@@ -55,10 +55,14 @@ struct Mode {
   std::string axis;  // "z" torsion (I_zz), "x" bending (I_xx = 0.5 I_zz)
 };
 
+// How far above the spectrum's noise floor (the median of |X(f)|) a peak must stand to be a mode.
+inline constexpr double kModePeakOverFloor = 5.0;
+
 // 0.5 s Hamming window from the first sample, FFT (Eigen), the two largest spectral peaks
 // refined by parabolic interpolation of the log magnitude; the largest is torsion (the bridge's
 // torsion gain is the highest), the other bending. k = I w^2.
-// Throws InputError: fewer samples than the window, bad rate or inertia, fewer than two peaks.
+// Throws InputError: fewer samples than the window, bad rate or inertia, fewer than two peaks
+// standing kModePeakOverFloor above the noise floor (a constant or noise-only signal).
 std::vector<Mode> modal_analysis(const std::vector<double>& output_V, double sample_rate_Hz,
                                  double inertia_kgm2, double window_s = 0.5);
 
