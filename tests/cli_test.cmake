@@ -298,3 +298,14 @@ expect_refusal("hammer test: 0 spectral peaks stand 5x .* a constant or noise-on
 if(NOT last_out STREQUAL "")
   message(FATAL_ERROR "sensor modal printed modes of a constant signal: ${last_out}")
 endif()
+# ident: a fit that did not converge or is unstable exits 1 with the reason, printing no result
+# (order 8 for H and G on 60 s runs exited 0 with H_stable: false, H_converged: false).
+file(WRITE ${work}/wide.yaml "disturbance: {bandwidth_Hz: 5}\n")
+expect_exit(0 ${JTF} sim disturbance --q off --seconds 60 --config ${work}/wide.yaml --csv ${work}/ident0.csv)
+expect_exit(0 ${JTF} sim disturbance --q one --seconds 60 --seed 2 --config ${work}/wide.yaml --csv ${work}/ident1.csv)
+expect_exit(1 ${JTF} ident --q0 ${work}/ident0.csv --q1 ${work}/ident1.csv --order-h 8 --order-g 8 --svg ${work}/ident8.svg)
+if(NOT last_err MATCHES "error: ident: H\\(s\\) of order 8: the fit .*try a lower --order-h" OR NOT last_out STREQUAL "" OR EXISTS ${work}/ident8.svg)
+  message(FATAL_ERROR "ident order 8: ${last_out}\n${last_err}")
+endif()
+expect_exit(0 ${JTF} ident --q0 ${work}/ident0.csv --q1 ${work}/ident1.csv --order-h 2 --order-g 4)
+expect_json_keys("ident JSON lacks" H G H_stable G_stable)

@@ -224,6 +224,43 @@ TEST(IdentOnSim, HMatchesTheSimsActuator) {
   EXPECT_NEAR(r.fit_h.dc_gain, 578.0 / 604.0, 0.02 * 578.0 / 604.0);
 }
 
+// A fit that did not converge or is unstable is a failed identification (jtf ident: exit 1 with
+// the reason), not a result: order 8 for both H and G on the same runs ran out of iterations
+// with an unstable H (it exited 0 printing H_stable: false). The orders that fit give none.
+TEST(IdentOnSim, AFailedFitIsAFailureNotAResult) {
+  const SimIdentification& sim = sim_identification();
+  IdentOptions options;
+  options.order_g = 4;
+  EXPECT_EQ(failure(sim.result, options), "");
+  options.order_h = 8;
+  options.order_g = 8;
+  const IdentResult r = identify(series(sim.run0, "q0"), series(sim.run1, "q1"), options);
+  ASSERT_FALSE(r.fit_h.converged && r.fit_h.stable);
+  const std::string why = failure(r, options);
+  EXPECT_EQ(why.rfind("H(s) of order 8: the fit ", 0), 0u) << why;
+  EXPECT_NE(why.find("try a lower --order-h"), std::string::npos) << why;
+}
+
+// Each way a fit fails is named: no convergence, an unstable pole (the rightmost), both, and in
+// G as in H.
+TEST(IdentFailure, NamesWhatFailedInWhichFit) {
+  IdentResult r;
+  r.fit_h = {{{1.0}, {1.0, 1.0}}, 1.0, 0.0, 5, true, true, 0.0, 0.0, 0};
+  r.fit_g = r.fit_h;
+  IdentOptions o;
+  EXPECT_EQ(failure(r, o), "");
+  r.fit_h.converged = false;
+  r.fit_h.iterations = 50;
+  EXPECT_EQ(failure(r, o),
+            "H(s) of order 2: the fit did not converge in 50 iterations: try a "
+            "lower --order-h");
+  r.fit_h.converged = true;
+  r.fit_g.tf.den = {1.0, -2.0, 5.0};  // poles 1 +/- 2j
+  r.fit_g.stable = false;
+  EXPECT_EQ(failure(r, o),
+            "G(s) of order 1: the fit is unstable (a pole at 1 + 2j rad/s): try a lower --order-g");
+}
+
 // G against the linear model. Empirical G, bin by bin: 4 predicted standard errors
 // sqrt((1 - c) / (c K)); the bias of Phi_yx / Phi_xx, up to a factor c low when the lost
 // coherence is noise on the input (the sensor's noise and quantisation, while tau_J's spectrum

@@ -65,6 +65,12 @@ int run_ident(const IdentCli& cli) {
   ident::RunSeries q0 = ident::run_series_from_csv(read_csv(cli.q0_path));
   ident::RunSeries q1 = ident::run_series_from_csv(read_csv(cli.q1_path));
   const IdentResult result = ident::identify(q0, q1, cli.options);  // validates everything
+  // A fit that did not converge or is unstable is a failed identification, not a result: exit 1
+  // with the reason, nothing printed or written (bad input exits 2).
+  if (const std::string why = ident::failure(result, cli.options); !why.empty()) {
+    std::cerr << "error: ident: " << why << std::endl;
+    return 1;
+  }
   const std::string json = ident::to_json(result, cli.options);
   if (!cli.svg_path.empty()) {
     OutputFile svg("--svg", cli.svg_path);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "common/constants.hpp"
@@ -241,6 +242,29 @@ std::string to_json(const IdentResult& r, const IdentOptions& o) {
       << ", \"max_fraction_of_nyquist\": " << o.max_fraction_of_nyquist
       << ", \"max_h_std\": " << o.max_h_std << "}";
   return out.str();
+}
+
+std::string failure(const IdentResult& r, const IdentOptions& o) {
+  std::string why;
+  const auto check = [&why](const FitReport& f, const char* name, int order, const char* option) {
+    if (f.converged && f.stable) return;
+    std::ostringstream t;
+    t << (why.empty() ? "" : "; ") << name << "(s) of order " << order << ": the fit ";
+    if (!f.converged) t << "did not converge in " << f.iterations << " iterations";
+    if (!f.converged && !f.stable) t << " and ";
+    if (!f.stable) {
+      std::complex<double> worst{-std::numeric_limits<double>::infinity(), 0.0};
+      for (const auto& p : roots(f.tf.den))
+        if (p.real() > worst.real()) worst = p;
+      t << "is unstable (a pole at " << worst.real() << (worst.imag() < 0 ? " - " : " + ")
+        << std::abs(worst.imag()) << "j rad/s)";
+    }
+    t << ": try a lower " << option;
+    why += t.str();
+  };
+  check(r.fit_h, "H", o.order_h, "--order-h");
+  check(r.fit_g, "G", o.order_g, "--order-g");
+  return why;
 }
 
 }  // namespace jtf::tools::ident

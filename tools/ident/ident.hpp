@@ -59,6 +59,12 @@ RunSeries run_series_from_csv(const CsvTable& table);
 // samples for the Welch segments) and identifies G and H; throws InputError naming the problem.
 IdentResult identify(const RunSeries& q0, const RunSeries& q1, const IdentOptions& options);
 
+// Why the identification failed, or "" if it did not: a fit of H or G that did not converge
+// (the Sanathanan-Koerner iterations ran out) or is unstable is no identification, whatever its
+// coefficients. E.g. "H(s) of order 8: the fit did not converge in 50 iterations and is unstable
+// (a pole at 12.3 + 4.5j rad/s): try a lower --order-h".
+std::string failure(const IdentResult& result, const IdentOptions& options);
+
 // One JSON line: H, G ({num, den}), DC gains, fit errors, bands, method.
 std::string to_json(const IdentResult& result, const IdentOptions& options);
 
