@@ -2,9 +2,8 @@
 // sources as the board image. Prints the result line the target prints (without
 // instructions_per_tick) and exits with the scenario's status.
 //   jtf-pil-host [--fault none|bridge_open|setpoint_watchdog|encoder_error|adc_data_ready|overrun]
-//                [--fault-tick N]
+//                [--fault-tick N]   (N in [kFirstFaultTick, kLastFaultTick], scenario.hpp)
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 
 #include "pil/scenario.hpp"
@@ -18,7 +17,15 @@ int main(int argc, char** argv) {
         return 2;
       }
     } else if (std::strcmp(argv[i], "--fault-tick") == 0 && i + 1 < argc) {
-      config.fault_tick = static_cast<std::uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!jtf::pil::parse_fault_tick(argv[++i], config.fault_tick)) {
+        std::fprintf(stderr,
+                     "jtf-pil-host: --fault-tick: must be a whole number in [%u, %u] (after the "
+                     "enable at tick %u, and detected with the torque off before the disable at "
+                     "tick %u), got '%s'\n",
+                     jtf::pil::kFirstFaultTick, jtf::pil::kLastFaultTick, jtf::pil::kEnableTick,
+                     jtf::pil::kDisableTick, argv[i]);
+        return 2;
+      }
     } else {
       std::fprintf(stderr, "usage: jtf-pil-host [--fault NAME] [--fault-tick N]\n");
       return 2;

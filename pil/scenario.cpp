@@ -11,8 +11,6 @@ namespace jtf::pil {
 namespace {
 
 constexpr std::uint8_t kNode = 1;
-constexpr float kRateHz = 10000.0f;
-constexpr float kWatchdogS = 0.05f;
 constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ull, kFnvPrime = 0x100000001b3ull;
 
 // The servo core's defaults (the chapter's gains) with an order-4 Q(s): a Butterworth low-pass
@@ -87,6 +85,19 @@ bool parse_fault(const char* name, InjectedFault& fault) {
     }
   }
   return false;
+}
+
+bool parse_fault_tick(const char* text, std::uint32_t& tick) {
+  if (text == nullptr || *text == '\0') return false;
+  std::uint64_t value = 0;
+  for (const char* c = text; *c != '\0'; ++c) {
+    if (*c < '0' || *c > '9') return false;
+    value = 10u * value + static_cast<std::uint64_t>(*c - '0');
+    if (value > kLastFaultTick) return false;  // also stops any overflow
+  }
+  if (value < kFirstFaultTick) return false;
+  tick = static_cast<std::uint32_t>(value);
+  return true;
 }
 
 Scenario::Scenario(const ScenarioConfig& config, Counter counter, std::uint32_t counter_period)

@@ -48,6 +48,21 @@ inline constexpr std::uint32_t kSettleTicks = 5000;  // rms error from enable + 
 // emulated Cortex-M4 two instructions each: four times the 100,000-instruction tick period).
 inline constexpr std::uint32_t kOverrunLoop = 200000;
 
+// The scenario's servo rate and setpoint watchdog timeout.
+inline constexpr float kRateHz = 10000.0f;
+inline constexpr float kWatchdogS = 0.05f;
+// The fault ticks whose verdict (the torque off within 2 ticks of the fault becoming detectable)
+// the run checks on an enabled joint: after the enable, and early enough that the latest
+// detection, the watchdog's (its timeout after the last setpoint before the fault), and the
+// 2 ticks fall before the disable (which turns the torque off anyway). Tick 0 faulted the
+// auto-zero, so the joint was never enabled; a tick past the run injected nothing.
+inline constexpr std::uint32_t kFirstFaultTick = kEnableTick + 1;
+inline constexpr std::uint32_t kLastFaultTick =
+    kDisableTick - static_cast<std::uint32_t>(kWatchdogS * kRateHz) - 3;
+// A decimal whole number in [kFirstFaultTick, kLastFaultTick], all of `text` (no sign, no
+// spaces, no trailing characters); false otherwise.
+bool parse_fault_tick(const char* text, std::uint32_t& tick);
+
 struct ScenarioResult {
   std::uint32_t ticks = 0;
   double rms_error_rad = 0.0;

@@ -50,9 +50,10 @@ TEST(PilPlant, StaticTwistGivesTheSensorTorque) {
   EXPECT_NEAR(plant.tau_sensor_Nm(), tau, 1e-3 * tau);
 }
 
-ScenarioResult run(InjectedFault fault, int& exit_code) {
+ScenarioResult run(InjectedFault fault, int& exit_code, std::uint32_t fault_tick = 10000) {
   ScenarioConfig config;
   config.fault = fault;
+  config.fault_tick = fault_tick;
   static Scenario* scenario = nullptr;
   delete scenario;
   scenario = new Scenario(config);
@@ -97,6 +98,37 @@ TEST(PilScenario, TheSameRunGivesTheSameHash) {
   const std::uint64_t second = run(InjectedFault::kNone, b).hash;
   EXPECT_EQ(first, second);
   EXPECT_NE(first, run(InjectedFault::kBridgeOpen, a).hash);  // the hash sees the commands
+}
+
+// --fault-tick: a whole decimal number in [kFirstFaultTick, kLastFaultTick], nothing else ("abc"
+// ran with tick 0, "-1" wrapped to 4294967295 and injected nothing). The range is where the
+// verdict means something: after the enable (1500) and, for the slowest detection (the 500-tick
+// watchdog after the last setpoint), torque off before the disable (19000): 18497 = 19000 - 500
+// - 3. At both ends every fault passes its verdict on an enabled joint, detected at or after
+// the injection and before the disable.
+TEST(PilScenario, FaultTickIsAWholeNumberWithinTheRunsCheckableRange) {
+  EXPECT_EQ(kFirstFaultTick, 1501u);
+  EXPECT_EQ(kLastFaultTick, 18497u);
+  std::uint32_t tick = 7;
+  for (const char* bad : {"abc", "", "-1", "+2000", " 2000", "2000 ", "2000x", "1e4", "0", "1500",
+                          "18498", "30000", "99999999999999999999"}) {
+    EXPECT_FALSE(parse_fault_tick(bad, tick)) << "'" << bad << "'";
+    EXPECT_EQ(tick, 7u) << "'" << bad << "' changed the tick";
+  }
+  ASSERT_TRUE(parse_fault_tick("1501", tick));
+  EXPECT_EQ(tick, 1501u);
+  ASSERT_TRUE(parse_fault_tick("18497", tick));
+  EXPECT_EQ(tick, 18497u);
+  for (InjectedFault fault : kInjectedFaults) {
+    if (fault == InjectedFault::kNone) continue;
+    for (std::uint32_t at : {kFirstFaultTick, kLastFaultTick}) {
+      int exit_code = -1;
+      const ScenarioResult r = run(fault, exit_code, at);
+      EXPECT_EQ(exit_code, 0) << to_string(fault) << " at " << at;
+      EXPECT_GE(r.fault_detected_tick, at) << to_string(fault) << " at " << at;
+      EXPECT_LT(r.torque_off_tick, kDisableTick) << to_string(fault) << " at " << at;
+    }
+  }
 }
 
 }  // namespace
