@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,11 +41,11 @@ struct ArmRunOptions {
   arm_control::PdGains pd;
   arm_control::JtfGains jtf;
   arm_control::AdaptiveGains adaptive;
-  // adaptive: alpha_hat_i at the start. NaN (the default): the lowest gain the sensors may have,
+  // adaptive: alpha_hat_i at the start. Unset (the default): the lowest gain the sensors may have,
   // 1 / (1 + gain_error), so the torque fed back is never over-estimated at the start: on the
   // default arm eq. 24 allows alpha_hat / alpha only up to 1 / sigma(R) = 1.058 (the base joint),
   // and plain JTF's alpha_hat = 1 with a sensor gain 6 % too high already breaks it.
-  double alpha_hat0 = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> alpha_hat0;
   // Disturbances d(t) from disturbance_start_s on: a payload added at the tip, a force on it
   // (base coordinates).
   double payload_step_kg = 0.0;
@@ -66,7 +67,12 @@ struct ArmTraceRow {
 };
 
 struct ArmRunResult {
-  std::vector<double> rms_error_rad, final_error_rad;  // per joint; final: the last 10 %
+  int joints = 0;
+  // Per joint; final: the last 10 % of the periods. Both empty when the run stopped (a
+  // measurement or a torque not finite, stopped_at_s): a run cut short has no whole-run RMS and
+  // no last 10 %, and the periods before the stop are not a result (the trace keeps them).
+  std::vector<double> rms_error_rad, final_error_rad;
+  std::optional<double> stopped_at_s;  // the time of the period at which the run stopped
   std::vector<ArmParamEstimate> params;
   double max_alpha_hat_ratio = 0.0;  // max |alpha_hat_i| / alpha_bar over the run (adaptive)
   double max_tau_M_Nm = 0.0;
