@@ -13,6 +13,8 @@
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=tools/packages.sh
+source tools/packages.sh
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
@@ -22,19 +24,11 @@ packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbench
           qemu-system-arm rt-tests libcpp-httplib-dev nodejs chromium chromium-driver)
 flash_packages=(stlink-tools openocd dfu-util)
 
+# The Debian packages above (tools/packages.sh), those of the arguments too, then the web page's.
 install_missing() {
-  local missing=() sudo=""
-  [[ $(id -u) -eq 0 ]] || sudo="sudo"
-  for p in "${packages[@]}" "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  if ((${#missing[@]})); then
-    echo "installing: ${missing[*]}"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
-  fi
+  install_debian_packages "${packages[@]}" "$@"
   # npm: Debian's package, unless the installed nodejs brings its own (NodeSource's conflicts).
-  command -v npm >/dev/null || DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq npm >/dev/null
+  command -v npm >/dev/null || install_debian_packages npm
   install_web
 }
 
