@@ -19,7 +19,7 @@ add_library(jtf_closed_loop_linux STATIC linux/drive.cpp)
 target_link_libraries(jtf_closed_loop_linux PUBLIC jtf_closed_loop_cia402 jtf_hal_linux
                       PRIVATE jtf_host_flags)
 
-# The simulated arm closed around the arm controllers (issue 11): its YAML, the run.
+# The simulated n-joint arm closed around the arm controllers: its YAML, the run.
 add_library(jtf_closed_loop_arm STATIC arm_yaml.cpp arm_loop.cpp arm_run.cpp)
 target_link_libraries(jtf_closed_loop_arm PUBLIC jtf_sim_arm jtf_arm_control jtf_yaml PRIVATE jtf_host_flags)
 # n joint firmwares (servo + robot-bus node) on one simulated arm: jointd --arm.

@@ -1,4 +1,4 @@
-// n joint firmwares on one simulated arm (issue 11, "Over CAN"): joint i (0-based) runs a
+// n joint firmwares on one simulated arm (the arm over CAN): joint i (0-based) runs a
 // normal servo core (supervisor, limits, watchdog) and robot-bus node with node id i + 1 over
 // hal/sim's arm devices, all on one jtf::sim::Arm, so the joints are coupled through the links.
 // tick() is one servo period, in the order of jointd's single joint: every node handles its

@@ -1,7 +1,7 @@
 // A CAN controller: classic CAN 2.0 frames, sent and received without blocking.
-// Backends are siblings: hal/loopback (in-process bus for tests), hal/linux (SocketCAN), the
-// board's bxCAN later. Every backend gives the answers of the contract below; one test suite
-// checks them on each (tests/can_contract.hpp).
+// Backends are siblings: hal/loopback (in-process bus for tests), hal/linux (SocketCAN),
+// hal/stm32f405 (the board's bxCAN). Every backend gives the answers of the contract below; one
+// test suite checks them on each (tests/can_contract.hpp).
 //
 // The contract
 // ------------

@@ -52,7 +52,7 @@ expect_exit(2 ${JTF} sim payload --q ${work}/missing.yaml)
 expect_exit(2 ${JTF} sim warp)
 expect_exit(2 ${JTF} sim sensitivity --freqs 1,x)
 expect_exit(2 ${JTF} sim payload --seconds nonsense)
-# The sensor rigs and their analysis (issue 3's file formats).
+# The sensor rigs and their analysis (the CSV formats of docs/config.md).
 expect_exit(0 ${JTF} sim static --csv ${work}/static.csv)
 expect_exit(0 ${JTF} sensor calibrate --csv ${work}/static.csv)
 expect_json_keys("calibrate JSON lacks" sensitivity_mV_per_Nm offset_V nonlinearity_pct_fs hysteresis_pct_fs cross_sensitivity_pct)
@@ -89,7 +89,7 @@ if(EXISTS ${work}/Qbad.yaml OR NOT last_err MATCHES "H.den")
   message(FATAL_ERROR "design-q bad spec: ${last_err}")
 endif()
 
-# ---- Issue 10, the host tools: each refusal exits 2 and names the option or key ----
+# ---- The host tools' refusals: each exits 2 and names the option or key ----
 # expect_refusal(PATTERN COMMAND...): exit 2 and stderr matching PATTERN.
 function(expect_refusal pattern)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
@@ -207,7 +207,7 @@ expect_exit(0 ${JTF} sensor modal --csv ${work}/hammer_subnormal.csv --fs 3200 -
 file(WRITE ${work}/overflow.csv "t,output_V\n0,1e400\n")
 expect_refusal("overflow.csv:2: column 'output_V': '1e400' is beyond the range of a double" ${JTF} sensor modal --csv ${work}/overflow.csv --inertia 0.24)
 
-# Issue 9: design-q reports the realised Q and refuses one the servo rate cannot realise.
+# design-q reports the realised Q and refuses one the servo rate cannot realise.
 expect_exit(0 ${JTF} design-q --spec ${work}/spec.yaml --out ${work}/Q.yaml)
 if(NOT last_out MATCHES "\"realised\": {\"rate_Hz\": 10000, .*\"peak_gain_realised\": ")
   message(FATAL_ERROR "design-q realised: ${last_out}")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Real-time figures on this machine's own kernel (issue 9): the loop runner without a bus
+# Real-time figures on this machine's own kernel (README): the loop runner without a bus
 # (jointd --can none, the sim drive) measured with --measure-jitter at 1 kHz and at 10 kHz, and
 # cyclictest (Debian's rt-tests) at the same interval and scheduling policy, one after the
 # other in the same run. Prints one line per rate with both sets of wake-up latencies (p50, p99,

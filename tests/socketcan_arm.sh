@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SocketCAN integration test of the arm over one bus (issue 11; run it through tools/vcan-run.sh):
+# SocketCAN integration test of the n-joint arm over one bus (run it through tools/vcan-run.sh):
 # `jointd --arm` runs three joint firmwares (nodes 1..3) on one simulated 3-joint arm whose
 # torque sensors are off in gain (-22 %, -3 %, -9 %) and offset (3.7 to 4.9 N·m equivalent), and
 # `jtf arm --can vcan0` closes the arm controllers on the host over the bus: plain JTF for 10 s,

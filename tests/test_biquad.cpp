@@ -352,7 +352,7 @@ TEST(BiquadCascade, SixthOrderQStepSettlesToItsDcGainAt10kHz) {
   // A unit step from rest through the float runtime for 300 s: 24 time constants of the slowest
   // pole (0.081 rad/s), so the transient is below e^-24 = 4e-11 of its size. Then 1 s more,
   // every sample within compensated_bound() of the DC gain, and within the 1e-4 the servo asks
-  // of Q (issue 9). The plain float accumulators of the old runtime froze in their dead band,
+  // of Q. The plain float accumulators of the old runtime froze in their dead band,
   // ~ u A1 / A2 = 7e-3 relative for the slow section (measured 1.7e-3 off): shown below to miss
   // 1e-4, so the requirement is one the runtime's structure meets, not any float recursion.
   const double rate = 10000.0;

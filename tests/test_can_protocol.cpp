@@ -268,8 +268,8 @@ TEST(CanProtocol, ParametersAreReadAndWrittenWithAnAcknowledge) {
   EXPECT_FLOAT_EQ(rig.joint.servo.config.pid.kp, 30.0f);
 }
 
-// Issue 10's frames: the heartbeat rate to 0.001 Hz and back to 10 Hz; the heartbeat must come at
-// the new rate at once, not after the old rate's 1000 s period.
+// Frames that once misbehaved: the heartbeat rate to 0.001 Hz and back to 10 Hz; the heartbeat must
+// come at the new rate at once, not after the old rate's 1000 s period.
 TEST(CanProtocol, ANewRateTakesEffectAtOnce) {
   Rig rig;
   rig.drain();
@@ -296,8 +296,8 @@ TEST(CanProtocol, RatesBeyondTheBusAreRefused) {
             ParamStatus::kBadValue);
 }
 
-// Issue 10's frames: finite but huge coefficients (3e38) on stable poles drove the state to NaN.
-// Each coefficient is now refused (|value| <= kMaxQCoefficient), and a cascade within those
+// Frames that once misbehaved: finite but huge coefficients (3e38) on stable poles drove the state
+// to NaN. Each coefficient is now refused (|value| <= kMaxQCoefficient), and a cascade within those
 // ranges whose gain peaks above kMaxQPeakGain (here b0 = 1, B1 = B2 = 1e5 over 1 + A1 d^-1 +
 // A2 d^-2 with A1 = 1, A2 = 0.5: the DC gain B2/A2 alone is 2e5) is refused at the commit.
 TEST(CanProtocol, AQWithAHugeGainIsRefused) {

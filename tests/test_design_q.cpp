@@ -208,7 +208,7 @@ TEST(DesignQ, CommandWritesQYamlOnlyForAGoodSpec) {
   fs::remove_all(dir);
 }
 
-// Issue 9: the realised Q (the float biquads at the servo rate, as the firmware runs them)
+// The realised Q (the float biquads at the servo rate, as the firmware runs them)
 // against the continuous one. The reference Q's poles (|p| <= 125 rad/s) are far below Nyquist
 // (31416 rad/s), so both peaks agree to the float coefficients' rounding (measured 1.5e-6
 // relative; tolerance 1e-4), and the peak is the node's own q_peak_gain of the cascade.

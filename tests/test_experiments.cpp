@@ -108,7 +108,7 @@ TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {
   EXPECT_THROW(run_experiment("sensitivity", default_rig_config(), o), ConfigError);
 }
 
-// Issue 10: the sensitivity's frequencies are bounded by the run length (each dwell lasts at
+// Refused input: the sensitivity's frequencies are bounded by the run length (each dwell lasts at
 // least 5 periods, all together at most 3600 s of simulated time) and the servo's Nyquist
 // frequency (pi rate_Hz = 31416 rad/s at 10 kHz); nothing is run for a refused list.
 TEST(Sensitivity, FrequenciesAreBoundedByTheRunLengthAndNyquist) {

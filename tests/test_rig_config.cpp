@@ -164,7 +164,7 @@ TEST(RigConfig, QChoiceReadsADesignQFile) {
   std::remove(path.c_str());
 }
 
-// Issue 10: what yaml-cpp takes silently is refused by the one reader (common/yaml_section).
+// What yaml-cpp takes silently is refused by the one reader (common/yaml_section).
 TEST(RigConfig, DuplicateKeysSecondDocumentsAndMapKeysAreRefused) {
   expect_error("servo: {pid: {kp: 1, kp: 2}}\n", "servo.pid.kp");  // yaml-cpp read kp = 1
   expect_error("load: {mass_kg: 3}\nload: {com_m: 0.1}\n", "load");

@@ -1,5 +1,5 @@
 // SAVE_CONFIG's file read back by `jointd --config`: every parameter of the robot bus comes back
-// bit for bit (issue 10: 15 of 20 differed with 6-digit text, and the rates and Q were lost).
+// bit for bit (with 6-digit text 15 of 20 differed once, and the rates and Q were lost).
 // Each writable parameter is set over the node to a value with all its float digits used
 // (not a round number), a Q is committed, the file is written, parsed as a rig file over the
 // defaults and put in force on a fresh servo and node, and every readable parameter compared.

@@ -210,7 +210,7 @@ TEST(SavedParams, ACorruptRecordChangesNothingAndSaysWhy) {
   other[kSavedParamsHeaderBytes] = 0x77;
   expect_refused(std::span(other.data(), length), SavedParamsStatus::kRefused);
   // A Q whose coefficients pass one by one but not the commit: a huge B1 (peak gain far above
-  // kMaxQPeakGain), the finite-but-huge Q of issue 10.
+  // kMaxQPeakGain), the finite-but-huge Q that once drove the state to NaN.
   other = record;
   set_value(other, entry_of(r, q_coefficient_param(0, QCoefficient::kB1)), 1.0e5f);
   expect_refused(std::span(other.data(), length), SavedParamsStatus::kQRefused);

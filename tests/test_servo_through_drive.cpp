@@ -256,7 +256,7 @@ TEST(ServoThroughCia402Drive, ADampedHoldKeepsTheDriveEnabled) {
 }
 
 // CLEAR_FAULTS brings the joint back from the drive's own faults once their cause is gone, with
-// no restart (issue 10): the servo latches drive_fault / drive_lost from the master's status each
+// no restart: the servo latches drive_fault / drive_lost from the master's status each
 // tick, so the master's faults must clear with the servo's (drive_follow_clears, before the
 // servo's tick: the drive's fault reset for a drive fault, a new bring-up for a lost drive). Before
 // the cause is gone the clear does not hold: the fault is back within 2 ticks.

@@ -1,5 +1,5 @@
 // The arm controllers (closed_loop/arm_loop.hpp) on the host, closed over the robot bus around n
-// joint nodes (issue 11, "Over CAN"): `jtf arm --can IFACE` against `jointd --arm`, or any n
+// joint nodes (the arm over CAN): `jtf arm --can IFACE` against `jointd --arm`, or any n
 // joints on one bus. Each control period it takes every node's telemetry (theta, omega from
 // TELEMETRY_MOTION; tau_S from TELEMETRY_STATE's sensor voltage with the nominal 0.030 V/(N·m)),
 // runs the controller and sends each node a TORQUE_SETPOINT. The nodes run in torque mode:
