@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The tree's format and the core's static analysis (tools/run.sh lint; tools/run.sh test runs it):
+# The tree's format, words and the core's static analysis (tools/run.sh lint; tools/run.sh test
+# runs it):
 #   1. every tracked C++ file is formatted as .clang-format says (clang-format 14, dry run);
-#   2. clang-tidy (.clang-tidy: naming, bugprone, performance) passes on firmware/ and hal/,
+#   2. every repository path in a comment or doc exists, and no issue is cited by number
+#      (tools/check_words.sh);
+#   3. clang-tidy (.clang-tidy: naming, bugprone, performance) passes on firmware/ and hal/,
 #      using the compile commands of BUILD_DIR (default build/host).
 # Exit 1 with the offending files and diagnostics; `clang-format -i FILE` fixes the first kind.
 set -euo pipefail
@@ -19,6 +22,8 @@ if ((${#unformatted[@]})); then
   printf '  %s\n' "${unformatted[@]}" >&2
   exit 1
 fi
+
+tools/check_words.sh
 
 if [[ ! -f $build_dir/compile_commands.json ]]; then
   echo "lint: $build_dir/compile_commands.json missing (configure the host preset first)" >&2

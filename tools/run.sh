@@ -8,7 +8,8 @@
 #                       then the lint; non-zero exit on any failure
 # Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
 #       fuzz [seconds] (each libFuzzer target for longer, default 120 s) |
-#       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh) |
+#       lint (clang-format on the tree, its paths and words (tools/check_words.sh), clang-tidy on
+#       firmware/ and hal/: tools/lint.sh) |
 #       flash [st-flash|openocd|dfu] (build the board image and write it to the board: README)
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
