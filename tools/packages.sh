@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Installing the Debian packages a script needs, once for every script of the project.
 # Sourced (not run) by tools/run.sh and tools/vcan/guest-image.sh:
 #   install_debian_packages [APT-GET INSTALL OPTION...] PACKAGE...
