@@ -96,6 +96,11 @@ add_test(NAME layers_checker_rejects_upward_includes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_selftest.sh)
 set_tests_properties(layers_include_directions layers_checker_rejects_upward_includes
   PROPERTIES LABELS "unit;sanitize")
+# tools/check_words.sh (run by tools/lint.sh on the tree) on trees made to break it.
+add_test(NAME words_checker_rejects_missing_paths_and_issue_numbers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_words_selftest.sh)
+set_tests_properties(words_checker_rejects_missing_paths_and_issue_numbers
+  PROPERTIES LABELS "unit;sanitize")
 
 # SocketCAN integration (label socketcan): natively when the kernel has vcan, otherwise inside a
 # QEMU guest that has it (tools/vcan-run.sh, docs/socketcan.md). They share vcan0/vcan1 when
@@ -110,7 +115,7 @@ foreach(script socketcan_smoke socketcan_jointd socketcan_canopen socketcan_auto
 endforeach()
 
 # Real-time figures on this machine's kernel: jointd --can none --measure-jitter against
-# cyclictest at 1 and 10 kHz, 10 s each (issue 9; README, "Real-time figures"). Alone on the
+# cyclictest at 1 and 10 kHz, 10 s each (README, "Real-time figures"). Alone on the
 # machine (RUN_SERIAL) so that the other tests do not load it.
 add_test(NAME realtime_figures
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_figures.sh $<TARGET_FILE:jointd> 10)

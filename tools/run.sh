@@ -8,11 +8,14 @@
 #                       then the lint; non-zero exit on any failure
 # Also: tools/run.sh build [preset] | bench | asan (the tests under ASan + UBSan) |
 #       fuzz [seconds] (each libFuzzer target for longer, default 120 s) |
-#       lint (clang-format on the tree, clang-tidy on firmware/ and hal/: tools/lint.sh) |
+#       lint (clang-format on the tree, its paths and words (tools/check_words.sh), clang-tidy on
+#       firmware/ and hal/: tools/lint.sh) |
 #       flash [st-flash|openocd|dfu] (build the board image and write it to the board: README)
 # Installs the Debian packages it needs when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# shellcheck source=tools/packages.sh
+source tools/packages.sh
 
 packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
           libyaml-cpp-dev libcli11-dev libslicot-dev liblapack-dev libblas-dev
@@ -22,19 +25,11 @@ packages=(cmake ninja-build g++ libeigen3-dev libgtest-dev libgmock-dev libbench
           qemu-system-arm rt-tests libcpp-httplib-dev nodejs chromium chromium-driver)
 flash_packages=(stlink-tools openocd dfu-util)
 
+# The Debian packages above (tools/packages.sh), those of the arguments too, then the web page's.
 install_missing() {
-  local missing=() sudo=""
-  [[ $(id -u) -eq 0 ]] || sudo="sudo"
-  for p in "${packages[@]}" "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  if ((${#missing[@]})); then
-    echo "installing: ${missing[*]}"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
-  fi
+  install_debian_packages "${packages[@]}" "$@"
   # npm: Debian's package, unless the installed nodejs brings its own (NodeSource's conflicts).
-  command -v npm >/dev/null || DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq npm >/dev/null
+  command -v npm >/dev/null || install_debian_packages npm
   install_web
 }
 
