@@ -61,17 +61,19 @@ cmd=${1:-test}
 case "$cmd" in
   build) install_missing; build "${2:-host}" ;;
   test)
-    install_missing
-    build host
-    ctest --preset host -j "$(nproc)"
-    sanitize_suite
+    # Each stage's end on the log, in seconds since the start: what CI's budget is spent on.
+    stage() { echo "run.sh test: $1 done at ${SECONDS} s"; }
+    install_missing; stage install
+    build host; stage "host build"
+    ctest --preset host -j "$(nproc)"; stage "host tests"
+    sanitize_suite; stage "sanitize suite (build/host-asan)"
     build board
-    ctest --preset board
+    ctest --preset board; stage board
     build pil
-    ctest --preset pil -j "$(nproc)"
+    ctest --preset pil -j "$(nproc)"; stage pil
     build fuzz
-    ctest --preset fuzz
-    tools/lint.sh build/host
+    ctest --preset fuzz; stage fuzz
+    tools/lint.sh build/host; stage lint
     ;;
   lint)
     install_missing
