@@ -337,6 +337,9 @@ expect_refusal("--out: an empty path" sh -c "\"$0\" demo --out ''" ${JTF})
 expect_refusal("--spec: an empty path" sh -c "\"$0\" design-q --spec '' --out Q.yaml" ${JTF})
 expect_refusal("--svg: an empty path" sh -c "\"$0\" ident --q0 a.csv --q1 b.csv --svg ''" ${JTF})
 expect_refusal("--config: an empty path" sh -c "\"$0\" autotune --config ''" ${JTF})
+foreach(option --config --save-path --arm)  # jointd's file options, before it opens a bus
+  expect_refusal("${option}: an empty path" sh -c "\"$0\" --can none --seconds 0.01 ${option} ''" ${JOINTD})
+endforeach()
 
 # CSV: a UTF-8 byte order mark is accepted; a column named twice is refused.
 execute_process(COMMAND sh -c "printf '\\357\\273\\277' > \"$1\" && cat \"$2\" >> \"$1\""

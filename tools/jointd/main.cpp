@@ -29,6 +29,7 @@
 #include "hal/linux/socketcan.hpp"
 #include "hal/loopback/loopback_bus.hpp"
 #include "tools/lib/atomic_file.hpp"
+#include "tools/lib/cli_checks.hpp"
 
 namespace {
 
@@ -150,7 +151,8 @@ int main(int argc, char** argv) {
                  "measure the loop alone)");
   app.add_option("--node", node_id, "node id 1..63")->check(CLI::Range(1, 63));
   app.add_option("--drive", drive_spec, "sim | canopen:IFACE");
-  app.add_option("--config", config_path, "YAML rig configuration");
+  app.add_option("--config", config_path, "YAML rig configuration")
+      ->check(jtf::tools::non_empty_path());
   app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
   app.add_flag("--realtime", realtime, "SCHED_FIFO priority 80");
   app.add_flag("--lock-memory", lock_memory, "mlockall");
@@ -159,11 +161,14 @@ int main(int argc, char** argv) {
                "one misses periods now and then)");
   app.add_option("--measure-jitter", jitter_seconds,
                  "run this long, then print wake-up latency percentiles (cf. cyclictest)");
-  app.add_option("--save-path", save_path, "where SAVE_CONFIG writes (default jointd-NODE.yaml)");
-  auto* arm_option = app.add_option(
-      "--arm", arm_spec,
-      "arm YAML (as jtf sim arm --config) or default: one node per joint, ids 1..n, on one "
-      "simulated arm");
+  app.add_option("--save-path", save_path, "where SAVE_CONFIG writes (default jointd-NODE.yaml)")
+      ->check(jtf::tools::non_empty_path());
+  auto* arm_option =
+      app.add_option(
+             "--arm", arm_spec,
+             "arm YAML (as jtf sim arm --config) or default: one node per joint, ids 1..n, on one "
+             "simulated arm")
+          ->check(jtf::tools::non_empty_path());
   for (const char* single : {"--node", "--drive", "--save-path"}) arm_option->excludes(single);
   try {
     app.parse(argc, argv);

@@ -9,16 +9,11 @@
 #include <functional>
 #include <string>
 
+#include "tools/lib/cli_checks.hpp"  // non_empty_path
+
 namespace jtf::tools {
 
 using Action = std::function<int()>;
-
-// For every file option (--config, --q, --csv, --svg, --out, --spec, ...): an empty path was
-// taken as the option not given (`--config ''` ran on the defaults).
-inline CLI::Validator non_empty_path() {
-  return CLI::Validator(
-      [](std::string& path) { return path.empty() ? std::string("an empty path") : ""; }, "PATH");
-}
 
 void add_sim_commands(CLI::App& app, Action& action);    // sim, demo        (cmd_sim.cpp)
 void add_sensor_command(CLI::App& app, Action& action);  // sensor ...       (sensor/cmd_sensor.cpp)
