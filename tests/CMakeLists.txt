@@ -75,12 +75,15 @@ jtf_test(test_autotune LABEL simulation LINK jtf_autotune)
 jtf_test(test_arm_run LABEL simulation LINK jtf_closed_loop_arm)
 jtf_test(test_arm_joints LABEL simulation LINK jtf_closed_loop_arm_joints jtf_arm_bus jtf_hal_loopback)
 
-# The command line: exit codes and the JSON keys.
-add_test(NAME cli_rejects_bad_input
-  COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DJOINTD=$<TARGET_FILE:jointd>
-          -DSRC=${PROJECT_SOURCE_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
-set_tests_properties(cli_rejects_bad_input PROPERTIES LABELS "unit;sanitize")
+# The command line: exit codes, the JSON keys and the refusals, one ctest entry per group of
+# cases (tests/cli/<group>.cmake, each in its own work folder; tests/cli/common.cmake).
+foreach(group outputs refusals arm files answers)
+  add_test(NAME cli_${group}
+    COMMAND ${CMAKE_COMMAND} -DJTF=$<TARGET_FILE:jtf> -DJOINTD=$<TARGET_FILE:jointd>
+            -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_${group}_work
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/${group}.cmake)
+  set_tests_properties(cli_${group} PROPERTIES LABELS "unit;sanitize")
+endforeach()
 add_dependencies(sanitize_suite jtf jointd)
 
 # jtf_bench's benchmarks run through without an error (a faulted joint, a replay that left the
