@@ -33,6 +33,7 @@ endfunction()
 
 # firmware/: the servo core on fake devices (tests/firmware_fakes.hpp).
 jtf_test(test_biquad LABEL unit LINK jtf_firmware)
+jtf_test(test_tustin_design LABEL unit LINK jtf_firmware)
 jtf_test(test_polynomial_roots LABEL unit LINK jtf_firmware)
 jtf_test(test_portable_math LABEL unit LINK jtf_common)
 jtf_test(test_torque_sensor LABEL unit LINK jtf_firmware)
