@@ -2,7 +2,8 @@
 // (tests/stm32f405/bxcan_model.hpp). What is expected comes from RM0090 chapter 32: the bit
 // fields of the registers, the bit-timing formula (a bit is 1 + (TS1 + 1) + (TS2 + 1) time
 // quanta of (BRP + 1) / f_APB1, sampled after 1 + (TS1 + 1)), the filter semantics, the FIFOs.
-// Then the hal::CanBus contract suite on two drivers joined by a simulated bus.
+// The model's own checks: tests/test_bxcan_model.cpp; the CanBus contract on two drivers:
+// tests/test_can_contract_bxcan.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "hal/stm32f405/bxcan.hpp"
 #include "tests/can_contract.hpp"
 #include "tests/stm32f405/bxcan_model.hpp"
+#include "tests/stm32f405/bxcan_test_setup.hpp"
 
 namespace {
 
@@ -33,36 +35,7 @@ using jtf::test::can_contract::describe;
 using jtf::test::can_contract::frame;
 using jtf::test::can_contract::same;
 using jtf::test::stm32f405::BxCanModel;
-
-constexpr std::uint32_t kApb1 = 42'000'000;
-
-// Filters that take every frame, standard and extended, into FIFO 0 (one FIFO: the order).
-BxCanConfig accept_all(BxCanModel& model, std::uint32_t bitrate = 1'000'000) {
-  BxCanConfig c;
-  c.bitrate_bps = bitrate;
-  c.apb1_hz = kApb1;
-  c.filters[0] = {BxCanFilter::Mode::kMask, false, 0, 0, 0};
-  c.filters[1] = {BxCanFilter::Mode::kMask, true, 0, 0, 0};
-  c.filter_count = 2;
-  c.wait = &BxCanModel::wait_hook;
-  c.wait_context = &model;
-  c.wait_iterations = 1000;
-  return c;
-}
-
-// The NVIC: the handler runs while the RX0 / RX1 line is asserted (bounded).
-void serve_interrupts(BxCanModel& model, BxCan& can) {
-  for (int i = 0; i < 64 && model.rx_interrupt_pending(); ++i) {
-    can.on_rx_interrupt();
-    model.step();
-  }
-  ASSERT_FALSE(model.rx_interrupt_pending()) << "the interrupt never stopped";
-}
-
-std::vector<std::uint32_t> snapshot(reg::Can& r) {
-  const auto* w = reinterpret_cast<const volatile std::uint32_t*>(&r);
-  return std::vector<std::uint32_t>(w, w + sizeof(reg::Can) / 4);
-}
+using namespace jtf::test::stm32f405;
 
 struct BtrFields {
   std::uint32_t brp, ts1, ts2, sjw;
@@ -206,18 +179,6 @@ TEST(BxCanInit, InitEntersAndLeavesInitModeAndSetsTheModeBits) {
   EXPECT_TRUE(model.violations.empty()) << model.violations.front();
 }
 
-class BxCanOpen : public ::testing::Test {
- protected:
-  void SetUp() override { ASSERT_EQ(can.init(), BxCanInitStatus::kOk); }
-  CanStatus send(const CanFrame& f) {
-    const CanStatus s = can.send(f);
-    model.step();
-    return s;
-  }
-  BxCanModel model;
-  BxCan can{model.regs(), accept_all(model)};
-};
-
 // RM0090 32.9.3: STID in TIxR bits 31:21, IDE bit 2 clear, RTR bit 1, TXRQ bit 0; DLC in TDTxR
 // 3:0; data byte 0 in TDLxR 7:0 ... byte 7 in TDHxR 31:24.
 TEST_F(BxCanOpen, AStandardFrameLeavesWithTheMailboxBitsOfTheManual) {
@@ -280,64 +241,6 @@ TEST_F(BxCanOpen, ThreeMailboxesThenFullAndTheyLeaveInRequestOrder) {
   EXPECT_EQ(model.sent[2].frame.id, 0x100u);
   EXPECT_EQ(send(frame(0x050, 1)), CanStatus::kOk);
   EXPECT_TRUE(model.violations.empty()) << model.violations.front();
-}
-
-// The model is not built to agree: without TXFP the identifiers decide (RM0090 32.7.1).
-TEST(BxCanModelCheck, WithoutTxfpTheLowestIdentifierLeavesFirst) {
-  BxCanModel model;
-  model.hold_transmit = true;
-  model.regs().MCR = 0;  // normal mode, TXFP clear
-  model.step();
-  model.step();
-  model.step();
-  ASSERT_EQ(model.mode(), BxCanModel::Mode::kNormal);
-  for (std::size_t m = 0; m < 3; ++m) {
-    model.regs().sTxMailBox[m].TDTR = 0;
-    model.regs().sTxMailBox[m].TIR = ((0x300u - 0x100u * static_cast<std::uint32_t>(m)) << 21) | 1u;
-    model.step();
-  }
-  model.hold_transmit = false;
-  model.step();
-  ASSERT_EQ(model.sent.size(), 3u);
-  EXPECT_EQ(model.sent[0].frame.id, 0x100u);
-  EXPECT_EQ(model.sent[2].frame.id, 0x300u);
-}
-
-// The model's 16-bit list mode (the driver programs 32-bit banks only): four ids per bank in the
-// layout of 32.7.4 (STID 15:5, RTR 4, IDE 3), the filter match index counting per FIFO.
-TEST(BxCanModelCheck, SixteenBitListFiltersAndTheirMatchIndex) {
-  BxCanModel model;
-  BxCanConfig c = accept_all(model);
-  c.filter_count = 0;
-  BxCan can(model.regs(), c);
-  ASSERT_EQ(can.init(), BxCanInitStatus::kOk);
-  reg::Can& r = model.regs();
-  r.FMR = r.FMR | reg::kFmrFinit;
-  r.FM1R = 0x3;   // banks 0, 1 list mode
-  r.FS1R = 0x1;   // bank 0 32-bit (2 filter numbers), bank 1 16-bit (4)
-  r.FFA1R = 0x0;  // both FIFO 0
-  r.sFilterRegister[0].FR1 = 0x700u << 21;
-  r.sFilterRegister[0].FR2 = 0x701u << 21;
-  r.sFilterRegister[1].FR1 = (0x123u << 5) | ((0x456u << 5) << 16);
-  r.sFilterRegister[1].FR2 = ((0x124u << 5) | (1u << 4)) | ((0x7FFu << 5) << 16);
-  r.FA1R = 0x3;
-  r.FMR = r.FMR & ~reg::kFmrFinit;
-  model.step();
-  using D = BxCanModel::Delivery;
-  const auto fmi = [&](const CanFrame& f) -> int {
-    if (model.deliver(f) != D::kStored) return -1;
-    const int index = static_cast<int>((r.sFIFOMailBox[0].RDTR >> 8) & 0xFF);
-    r.RF0R = reg::kRfRfom;
-    model.step();
-    return index;
-  };
-  EXPECT_EQ(fmi(frame(0x701, 1)), 1);
-  EXPECT_EQ(fmi(frame(0x123, 1)), 2);
-  EXPECT_EQ(fmi(frame(0x456, 1)), 3);
-  EXPECT_EQ(fmi(frame(0x124, 0, 0, false, true)), 4) << "remote, RTR in the list entry";
-  EXPECT_EQ(fmi(frame(0x124, 1)), -1) << "the data frame is not listed";
-  EXPECT_EQ(fmi(frame(0x7FF, 1)), 5);
-  EXPECT_EQ(fmi(frame(0x7FE, 1)), -1);
 }
 
 // The node's filters: its SDO request id by mask (all 11 bits), NMT and SYNC by list into FIFO 1,
@@ -526,129 +429,8 @@ TEST_F(BxCanOpen, ErrorCountersAndBusOff) {
 
 }  // namespace
 
-// ---------------------------------------------------------------------------------------------
-// The contract suite: two drivers on two models, joined by a simulated bus. After every driver
-// call the bus runs: both models step, the frames each transmitted are delivered to the other,
-// and the receive interrupt is served while asserted. So frames take no time on this bus: a
-// caller never sends faster than the bus carries (on the chip, back-to-back sends find the three
-// mailboxes full after three frames).
-
-using namespace jtf::test::can_contract;
-
-class BxCanPair {
- public:
-  struct Node;
-  // A node's bus as the suite sees it: the driver, then the simulated bus runs.
-  class Stepped final : public CanBus {
-   public:
-    Stepped(BxCanPair& pair, BxCan& can) : pair_(pair), can_(can) {}
-    CanStatus send(const CanFrame& f) override {
-      const CanStatus s = can_.send(f);
-      pair_.run();
-      return s;
-    }
-    CanStatus receive(CanFrame& f) override {
-      pair_.run();
-      return can_.receive(f);
-    }
-
-   private:
-    BxCanPair& pair_;
-    BxCan& can_;
-  };
-  struct Node {
-    explicit Node(BxCanPair& pair) : can(model.regs(), accept_all(model)), bus(pair, can) {}
-    BxCanModel model;
-    BxCan can;
-    Stepped bus;
-    std::size_t carried = 0;  // model.sent already on the bus
-  };
-
-  BxCanPair() {
-    init_a = a.can.init();
-    init_b = b.can.init();
-  }
-
-  // Until nothing moves (bounded): true when something did.
-  bool run() {
-    bool moved = false;
-    for (int round = 0; round < 100; ++round) {
-      bool any = false;
-      a.model.step();
-      b.model.step();
-      any |= carry(a, b);
-      any |= carry(b, a);
-      any |= serve(a);
-      any |= serve(b);
-      if (!any) break;
-      moved = true;
-    }
-    return moved;
-  }
-
-  Node a{*this}, b{*this};
-  BxCanInitStatus init_a, init_b;
-
- private:
-  static bool carry(Node& from, Node& to) {
-    bool any = false;
-    for (; from.carried < from.model.sent.size(); ++from.carried) {
-      (void)to.model.deliver(from.model.sent[from.carried].frame);  // not on the bus: lost
-      any = true;
-    }
-    return any;
-  }
-  static bool serve(Node& n) {
-    bool any = false;
-    for (int i = 0; i < 16 && n.model.rx_interrupt_pending(); ++i) {
-      n.can.on_rx_interrupt();
-      n.model.step();
-      any = true;
-    }
-    return any;
-  }
-};
-
-class BxCanFixture final : public CanContractFixture {
- public:
-  std::string setup_error() const override {
-    if (pair_.init_a != BxCanInitStatus::kOk) return to_string(pair_.init_a);
-    if (pair_.init_b != BxCanInitStatus::kOk) return to_string(pair_.init_b);
-    return "";
-  }
-  CanBus& bus() override { return pair_.a.bus; }
-  CanBus& peer() override { return pair_.b.bus; }
-  bool wait_for_traffic() override { return pair_.run(); }
-  // The bus is busy for this node (every attempt loses arbitration): its three mailboxes fill.
-  std::string fill_transmit_queue(std::vector<CanFrame>& accepted) override {
-    pair_.a.model.hold_transmit = true;
-    std::string why = fill_by_sending(bus(), 4, accepted);
-    if (why.empty() && accepted.size() != 3)
-      why = "full after " + std::to_string(accepted.size()) + " frames, not 3 mailboxes";
-    if (!why.empty()) ADD_FAILURE() << why;  // the model can always be filled
-    return why;
-  }
-  std::string make_room(std::vector<CanFrame>&) override {
-    pair_.a.model.hold_transmit = false;
-    pair_.run();
-    return "";
-  }
-  std::string force_bus_off() override {
-    pair_.a.model.force_bus_off();
-    return "";
-  }
-  std::string recover_from_bus_off() override {
-    return pair_.a.model.recover_from_bus_off() ? "" : "no recovery (ABOM clear?)";
-  }
-  ~BxCanFixture() override {
-    for (const BxCanModel* m : {&pair_.a.model, &pair_.b.model})
-      for (const std::string& v : m->violations) ADD_FAILURE() << "register model: " << v;
-  }
-
- private:
-  BxCanPair pair_;
-};
-
+// This file uses the contract's frame helpers only; the contract suite itself runs on the bxCAN
+// pair in tests/test_can_contract_bxcan.cpp.
 namespace jtf::test::can_contract {
-INSTANTIATE_TYPED_TEST_SUITE_P(BxCan, CanContract, BxCanFixture);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CanContract);
 }
