@@ -62,7 +62,7 @@ void start(SimJoint& joint, JointPath* path) {
                       static_cast<int>(joint.servo.config.rate_Hz);
     for (int i = 0; i < limit && !(torque_sensor_zeroed(joint.servo.sensor) && path->ready()); ++i)
       path->tick();
-    if (!path->ready()) throw ConfigError("the drive was not brought up within 1 s");
+    if (!path->ready()) throw InputError("the drive was not brought up within 1 s");
   } else {
     joint.run_autozero();
   }
@@ -70,9 +70,9 @@ void start(SimJoint& joint, JointPath* path) {
     std::string faults;
     for (FaultBits bits = joint.servo.faults; bits != 0; bits &= static_cast<FaultBits>(bits - 1))
       faults += std::string(faults.empty() ? "" : ", ") + to_string(fault_code(bits));
-    throw ConfigError("servo refused position mode after the auto-zero (faults: " +
-                      (faults.empty() ? std::string("none, not zeroed") : faults) +
-                      "): check the rig's load and sensor keys");
+    throw InputError("servo refused position mode after the auto-zero (faults: " +
+                     (faults.empty() ? std::string("none, not zeroed") : faults) +
+                     "): check the rig's load and sensor keys");
   }
 }
 
@@ -243,17 +243,17 @@ void check_sensitivity_freqs(const std::vector<double>& freqs, double seconds, f
   for (double w : freqs) {
     std::ostringstream why;
     why << "--freqs: " << w << " rad/s: ";
-    if (!(std::isfinite(w) && w > 0.0)) throw ConfigError(why.str() + "must be > 0 rad/s");
+    if (!(std::isfinite(w) && w > 0.0)) throw InputError(why.str() + "must be > 0 rad/s");
     if (!(w < nyquist_rad_s)) {
       why << "not below the servo's Nyquist frequency, " << nyquist_rad_s << " rad/s (pi rate_Hz)";
-      throw ConfigError(why.str());
+      throw InputError(why.str());
     }
     const double dwell_s = sensitivity_dwell_s(w, seconds);
     if (!(dwell_s <= kMaxSimSeconds)) {
       why << "its dwell (settling, then whole periods) takes " << dwell_s << " s, above "
           << kMaxSimSeconds << " s of simulated time; the lowest is " << 10.0 * kPi / kMaxSimSeconds
           << " rad/s (5 periods)";
-      throw ConfigError(why.str());
+      throw InputError(why.str());
     }
     total_s += dwell_s;
   }
@@ -261,7 +261,7 @@ void check_sensitivity_freqs(const std::vector<double>& freqs, double seconds, f
     std::ostringstream why;
     why << "--freqs: the " << freqs.size() << " dwells take " << total_s << " s together, above "
         << kMaxSimSeconds << " s of simulated time (fewer frequencies, or a shorter --seconds)";
-    throw ConfigError(why.str());
+    throw InputError(why.str());
   }
 }
 
@@ -269,7 +269,7 @@ ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
                                 const ExperimentOptions& options) {
   if (!(std::isfinite(options.seconds) && options.seconds >= 0.0 &&
         options.seconds <= kMaxSimSeconds))
-    throw ConfigError("--seconds: must be in [0, 3600]");
+    throw InputError("--seconds: must be in [0, 3600]");
   ExperimentResult r;
   if (name == "sensitivity")
     check_sensitivity_freqs(options.freqs_rad_s, options.seconds, rig.servo.rate_Hz);
@@ -280,7 +280,7 @@ ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
   else if (name == "sensitivity")
     r = run_sensitivity(rig, options);
   else
-    throw ConfigError("unknown experiment '" + name + "' (disturbance, payload, sensitivity)");
+    throw InputError("unknown experiment '" + name + "' (disturbance, payload, sensitivity)");
   r.experiment = name;
   return r;
 }
@@ -289,7 +289,7 @@ std::string to_json(const ExperimentResult& r) {
   // Valid JSON or none: a number that is not finite means the run diverged.
   const auto finite = [](const char* key, double v) {
     if (!std::isfinite(v))
-      throw ConfigError(std::string(key) + ": not finite: the simulation diverged (check the rig)");
+      throw InputError(std::string(key) + ": not finite: the simulation diverged (check the rig)");
   };
   finite("rms_error_rad", r.rms_error_rad);
   finite("rms_link_error_rad", r.rms_link_error_rad);
@@ -313,10 +313,10 @@ std::string to_json(const ExperimentResult& r) {
 
 void write_csv(const ExperimentResult& r, const std::string& path) {
   std::ofstream out(path);
-  if (!out) throw ConfigError(path + ": cannot write");
+  if (!out) throw InputError(path + ": cannot write");
   write_csv(r, out);
   out.close();
-  if (!out) throw ConfigError(path + ": cannot write");
+  if (!out) throw InputError(path + ": cannot write");
 }
 
 void write_csv(const ExperimentResult& r, std::ostream& out) {

@@ -66,12 +66,12 @@ inline constexpr double kMaxSimSeconds = 3600.0;
 // The sensitivity experiment's time at w: settling (`seconds`, default 8 s, at least 3 periods),
 // then whole periods over at least max(4 s, 2 periods) scored.
 double sensitivity_dwell_s(double w_rad_s, double seconds);
-// Throws ConfigError "--freqs: ..." unless every frequency is below the servo's Nyquist
+// Throws InputError "--freqs: ..." unless every frequency is below the servo's Nyquist
 // frequency (pi rate_Hz) and all the dwells together take at most kMaxSimSeconds (each at
 // least 5 periods: 0.001 rad/s would take 31416 s, 1e-9 rad/s 3e10 s).
 void check_sensitivity_freqs(const std::vector<double>& freqs_rad_s, double seconds, float rate_Hz);
 
-// Throws ConfigError for an unknown experiment or bad options.
+// Throws InputError for an unknown experiment or bad options.
 ExperimentResult run_experiment(const std::string& name, const RigConfig& rig,
                                 const ExperimentOptions& options);
 

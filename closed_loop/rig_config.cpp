@@ -233,7 +233,7 @@ void check_rig_config(const RigConfig& c) {
       const sim::Plant with_dynamometer(dynamometer_plant(c));
     }
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(e.what());
+    throw InputError(e.what());
   }
   if (!(std::isfinite(c.dynamometer_inertia_kgm2) && c.dynamometer_inertia_kgm2 > 0.0))
     fail("dynamometer.inertia_kgm2", "must be > 0");
@@ -369,7 +369,7 @@ void apply_q_choice(RigConfig& rig, const std::string& choice) {
     read_q_filter(YAML::Node(choice), "--q", tf, prewarp);
   } else {
     if (!std::ifstream(choice))
-      throw ConfigError("--q: cannot open '" + choice + "' (use off, one or a file)");
+      throw InputError("--q: cannot open '" + choice + "' (use off, one or a file)");
     const YAML::Node root = yaml::parse(yaml::read_file(choice), choice);
     // A file from jtf design-q may carry more keys (gamma, sos, ...): only q_filter is read, by
     // the reader of --config's q_filter.

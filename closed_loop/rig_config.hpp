@@ -1,6 +1,6 @@
 // The YAML configuration of a simulated rig: the plant (sim/) and the servo (firmware/).
 // A file names only what it changes; every other key keeps its default. An unknown key, a
-// value of the wrong type, a NaN/Inf or an out-of-range value throws ConfigError whose message
+// value of the wrong type, a NaN/Inf or an out-of-range value throws InputError whose message
 // starts with the dotted key, e.g. "servo.pid.kp: must be finite and >= 0". See docs/config.md.
 #pragma once
 #include <cstdint>
@@ -11,9 +11,6 @@
 #include "sim/plant_config.hpp"
 
 namespace jtf::closed_loop {
-
-// Bad configuration: the one input error type of the host code (common/input_error.hpp).
-using ConfigError = jtf::InputError;
 
 struct RigConfig {
   sim::PlantConfig plant;
@@ -44,19 +41,19 @@ RigConfig default_rig_config();
 // hydraulic motor's coupling, dynamometer_inertia_kgm2, no gravity, no payload.
 sim::PlantConfig dynamometer_plant(const RigConfig& rig);
 
-// Merges the YAML text over `base`; throws ConfigError. `base` is not modified.
+// Merges the YAML text over `base`; throws InputError. `base` is not modified.
 RigConfig parse_rig_config(const std::string& yaml_text, const RigConfig& base);
 RigConfig load_rig_config(const std::string& path, const RigConfig& base);
 
 // --q: "off" (Q = 0), "one" (Q = 1) or a YAML file holding q_filter: {num, den[, prewarp_rad_s]}
 // (what jtf design-q writes) or a bare {num, den[, prewarp_rad_s]}, read as --config's q_filter
 // is. Puts Q(s) and its pre-warp (0 when the file has none) into rig.servo; check_rig_config
-// checks them. Throws ConfigError.
+// checks them. Throws InputError.
 void apply_q_choice(RigConfig& rig, const std::string& choice);
 // Q(s) of a --q choice alone (its pre-warp dropped: for a rig, use apply_q_choice).
 ContinuousTf parse_q_choice(const std::string& choice);
 
-// Final checks of a merged config (plant and servo); throws ConfigError naming the key.
+// Final checks of a merged config (plant and servo); throws InputError naming the key.
 void check_rig_config(const RigConfig& config);
 
 }  // namespace jtf::closed_loop

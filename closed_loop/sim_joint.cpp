@@ -11,8 +11,7 @@ SimJoint::SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig&
       motor(plant),
       hal{bridge_adc, encoder, motor} {
   const ConfigStatus status = servo_init(servo, servo_config);
-  if (!status.ok)
-    throw jtf::closed_loop::ConfigError(std::string(status.key) + ": " + status.message);
+  if (!status.ok) throw jtf::InputError(std::string(status.key) + ": " + status.message);
 }
 
 void SimJoint::tick() {

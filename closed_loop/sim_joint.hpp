@@ -11,7 +11,7 @@ namespace jtf::closed_loop {
 
 class SimJoint {
  public:
-  // Throws jtf::closed_loop::ConfigError when the servo rejects the configuration.
+  // Throws jtf::InputError when the servo rejects the configuration.
   SimJoint(const jtf::sim::PlantConfig& plant_config, const ServoConfig& servo_config);
   SimJoint(const SimJoint&) = delete;  // the devices hold references to the plant
   SimJoint& operator=(const SimJoint&) = delete;

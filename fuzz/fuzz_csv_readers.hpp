@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "common/input_error.hpp"
 #include "tools/lib/csv.hpp"
-#include "tools/lib/input_error.hpp"
 
 template <class Analysis>
 int fuzz_csv(const std::uint8_t* data, std::size_t size, Analysis analysis) {

@@ -1,6 +1,6 @@
 // libFuzzer target: the YAML rig reader (closed_loop/rig_config over common/yaml_section), what
 // `jtf --config` and `jointd --config` read. Invariants: any text is either a rig that passes
-// its own final check again, or an InputError (ConfigError); never another exception, a crash,
+// its own final check again, or an InputError; never another exception, a crash,
 // a hang or a sanitizer report. fuzz_rig_yaml.dict (YAML syntax with anchors and aliases, the
 // rig's keys) and rig_yaml_seeds/ (an alias to its own map, billion laughs) steer it to them.
 #include <cstdint>

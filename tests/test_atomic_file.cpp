@@ -2,8 +2,8 @@
 // the new one, never a truncated or mixed one. The child saves 2 MB versions in a loop (each
 // version one repeated letter, so a mix shows); the parent kills it after a random delay, 40
 // times (the last after a save completed), and reads what is there each time.
+#include "common/input_error.hpp"
 #include "tools/lib/atomic_file.hpp"
-#include "tools/lib/input_error.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>

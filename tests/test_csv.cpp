@@ -4,8 +4,8 @@
 #include <sstream>
 #include <string>
 
+#include "common/input_error.hpp"
 #include "tools/lib/csv.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace {
 

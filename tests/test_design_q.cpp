@@ -12,10 +12,10 @@
 #include <numbers>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
 #include "tools/design_q/weighted_norm.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

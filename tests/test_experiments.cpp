@@ -13,6 +13,7 @@
 namespace {
 
 using namespace jtf::closed_loop;
+using jtf::InputError;
 using namespace jtf::sim;
 using cplx = std::complex<double>;
 
@@ -101,13 +102,13 @@ TEST(Disturbance, JtfLowersTheErrorAndRunsAreDeterministic) {
 }
 
 TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {
-  EXPECT_THROW(run_experiment("nonsense", default_rig_config(), {}), ConfigError);
+  EXPECT_THROW(run_experiment("nonsense", default_rig_config(), {}), InputError);
   ExperimentOptions o;
   o.seconds = -1.0;
-  EXPECT_THROW(run_experiment("payload", default_rig_config(), o), ConfigError);
+  EXPECT_THROW(run_experiment("payload", default_rig_config(), o), InputError);
   o.seconds = 0.0;
   o.freqs_rad_s = {-1.0};
-  EXPECT_THROW(run_experiment("sensitivity", default_rig_config(), o), ConfigError);
+  EXPECT_THROW(run_experiment("sensitivity", default_rig_config(), o), InputError);
 }
 
 // Refused input: the sensitivity's frequencies are bounded by the run length (each dwell lasts at
@@ -116,22 +117,22 @@ TEST(Experiments, UnknownExperimentAndBadOptionsAreRejected) {
 TEST(Sensitivity, FrequenciesAreBoundedByTheRunLengthAndNyquist) {
   const float rate = 10000.0f;
   for (double w : {1e-9, 1e-3, 1e308, 31416.0, -1.0, 0.0})
-    EXPECT_THROW(check_sensitivity_freqs({w}, 0.0, rate), ConfigError) << w;
+    EXPECT_THROW(check_sensitivity_freqs({w}, 0.0, rate), InputError) << w;
   EXPECT_NO_THROW(check_sensitivity_freqs({1.0, 5.0, 10.0}, 0.0, rate));
   EXPECT_NO_THROW(check_sensitivity_freqs({31000.0}, 0.0, rate));
   // 5 periods of the lowest frequency fit in 3600 s: 10 pi / 3600 = 0.00873 rad/s.
   EXPECT_NO_THROW(check_sensitivity_freqs({0.0088}, 0.0, rate));
-  EXPECT_THROW(check_sensitivity_freqs({0.0087}, 0.0, rate), ConfigError);
+  EXPECT_THROW(check_sensitivity_freqs({0.0087}, 0.0, rate), InputError);
   EXPECT_NEAR(sensitivity_dwell_s(0.0088, 0.0), 5.0 * 2.0 * jtf::kPi / 0.0088, 1e-6);
   EXPECT_NEAR(sensitivity_dwell_s(10.0, 0.0), 8.0 + 2.0 * jtf::kPi / 10.0 * 7.0, 1e-9);
   // The total: 400 dwells of 31.4 s each at 1 rad/s.
-  EXPECT_THROW(check_sensitivity_freqs(std::vector<double>(400, 1.0), 0.0, rate), ConfigError);
+  EXPECT_THROW(check_sensitivity_freqs(std::vector<double>(400, 1.0), 0.0, rate), InputError);
   ExperimentOptions o;
   o.freqs_rad_s = {1e308};
   try {
     run_experiment("sensitivity", default_rig_config(), o);
     FAIL();
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("--freqs: ", 0), 0u) << e.what();
   }
 }
@@ -142,11 +143,11 @@ TEST(Experiments, JsonRefusesNonFiniteResults) {
   r.experiment = "payload";
   EXPECT_NO_THROW(to_json(r));
   r.rms_link_error_rad = std::nan("");
-  EXPECT_THROW(to_json(r), ConfigError);
+  EXPECT_THROW(to_json(r), InputError);
   r.rms_link_error_rad = 0.0;
   r.freq_rad_s = {1.0};
   r.magnitude_rad_per_Nm = {INFINITY};
-  EXPECT_THROW(to_json(r), ConfigError);
+  EXPECT_THROW(to_json(r), InputError);
 }
 
 // --q FILE reads the file's q_filter as --config reads it, pre-warp included: the same Q with
@@ -174,7 +175,7 @@ TEST(Payload, QFileHonoursItsPrewarpAsConfigDoes) {
   std::ofstream(file) << "q_filter: {num: [3000], den: [1, 3000], prewarp_rad_s: 1e9}\n";
   RigConfig bad = default_rig_config();
   apply_q_choice(bad, file.string());
-  EXPECT_THROW(check_rig_config(bad), ConfigError);
+  EXPECT_THROW(check_rig_config(bad), InputError);
   fs::remove(file);
 }
 

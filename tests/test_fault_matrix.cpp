@@ -262,7 +262,7 @@ TEST(FaultMatrix, ACorruptConfigurationFileKeepsTheLastGoodOne) {
   for (const char* text : {"servo: {pid: {kp: [1, 2", "servo: {pid: {kp: .nan}}",
                            "servo: {rate_Hz: 1e9}", "q_filter: {num: [1], den: [1, -5]}"}) {
     SCOPED_TRACE(text);
-    EXPECT_THROW(closed_loop::parse_rig_config(text, r.config), closed_loop::ConfigError);
+    EXPECT_THROW(closed_loop::parse_rig_config(text, r.config), jtf::InputError);
   }
   r.hold(1000);
   EXPECT_EQ(r.joint.servo.faults, 0);

@@ -10,14 +10,15 @@
 #include "closed_loop/experiments.hpp"
 #include "closed_loop/rig_config.hpp"
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "tools/ident/ident.hpp"
 #include "tools/ident/rational_fit.hpp"
 #include "tools/ident/welch.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace {
 
 using namespace jtf::tools;
+using jtf::InputError;
 using namespace jtf::tools::ident;
 using cplx = std::complex<double>;
 using jtf::kPi;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "tools/lib/input_error.hpp"
+#include "common/input_error.hpp"
 #include "tools/lib/output_paths.hpp"
 
 namespace {

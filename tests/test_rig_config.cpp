@@ -11,6 +11,7 @@
 namespace {
 
 using namespace jtf::closed_loop;
+using jtf::InputError;
 using namespace jtf::sim;
 
 RigConfig parse(const std::string& text) { return parse_rig_config(text, default_rig_config()); }
@@ -20,7 +21,7 @@ void expect_error(const std::string& text, const std::string& key) {
   try {
     parse(text);
     FAIL() << "accepted: " << text;
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
   }
 }
@@ -99,7 +100,7 @@ TEST(RigConfig, BadValuesAreErrorsNamingTheKey) {
   const auto message = [](const std::string& text) {
     try {
       parse(text);
-    } catch (const ConfigError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("accepted");
@@ -128,7 +129,7 @@ TEST(RigConfig, OnlyABoundedRegularFileIsRead) {
     try {
       load_rig_config(path, default_rig_config());
       ADD_FAILURE() << path << " accepted";
-    } catch (const ConfigError& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
     }
   }
@@ -140,19 +141,19 @@ TEST(RigConfig, OnlyABoundedRegularFileIsRead) {
   try {
     load_rig_config(huge, default_rig_config());
     ADD_FAILURE() << "a 2 MB file accepted";
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("larger than"), std::string::npos) << e.what();
   }
 }
 
 TEST(RigConfig, CorruptYamlIsAnError) {
-  EXPECT_THROW(parse("servo: {pid: [1, 2"), ConfigError);
-  EXPECT_THROW(parse("- just\n- a list\n"), ConfigError);
+  EXPECT_THROW(parse("servo: {pid: [1, 2"), InputError);
+  EXPECT_THROW(parse("- just\n- a list\n"), InputError);
 }
 
 TEST(RigConfig, RejectionLeavesTheBaseUnchanged) {
   const RigConfig base = default_rig_config();
-  EXPECT_THROW(parse_rig_config("servo: {pid: {kp: 1, kd: -2}}", base), ConfigError);
+  EXPECT_THROW(parse_rig_config("servo: {pid: {kp: 1, kd: -2}}", base), InputError);
   EXPECT_EQ(base.servo.pid.kp, RigConfig{}.servo.pid.kp);
 }
 
@@ -162,7 +163,7 @@ TEST(RigConfig, QChoiceReadsADesignQFile) {
   const jtf::ContinuousTf q = parse_q_choice(path);
   EXPECT_EQ(q.num_len, 2);
   EXPECT_EQ(q.num[0], 2.0);
-  EXPECT_THROW(parse_q_choice("no-such-file.yaml"), ConfigError);
+  EXPECT_THROW(parse_q_choice("no-such-file.yaml"), InputError);
   std::remove(path.c_str());
 }
 
@@ -190,7 +191,7 @@ TEST(RigConfig, AFloatKeyBeyondAFloatsRangeNamesThatRange) {
     try {
       parse(text);
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const ConfigError& e) {
+    } catch (const InputError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(key + ": must be within +/-3.4e38 (a 32-bit float)", 0),
                 0u)
           << e.what();

@@ -89,12 +89,11 @@ TEST(SavedConfig, EveryParameterComesBackBitForBit) {
 TEST(SavedConfig, AnUnstableOrHugeQInTheFileIsRefused) {
   EXPECT_THROW(parse_rig_config("q_biquads: {gain: 1, sections: [[1, 1e5, 1e5, 1, 0.5]]}",
                                 default_rig_config()),
-               ConfigError);
+               InputError);
   EXPECT_THROW(parse_rig_config("q_biquads: {gain: 1, sections: [[1, 0, 0, -0.5, 0]]}",
                                 default_rig_config()),
-               ConfigError);
-  EXPECT_THROW(parse_rig_config("node: {telemetry_rate_Hz: -1}", default_rig_config()),
-               ConfigError);
+               InputError);
+  EXPECT_THROW(parse_rig_config("node: {telemetry_rate_Hz: -1}", default_rig_config()), InputError);
 }
 
 }  // namespace

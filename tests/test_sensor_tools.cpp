@@ -5,15 +5,16 @@
 #include <sstream>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "sim/random.hpp"
 #include "sim/sensor_rigs.hpp"
 #include "tools/lib/csv.hpp"
-#include "tools/lib/input_error.hpp"
 #include "tools/sensor/sensor_analysis.hpp"
 
 namespace {
 
 using namespace jtf::tools;
+using jtf::InputError;
 
 TEST(Decouple, FourGaugeBridgeCancelsEveryNonTorsionalComponent) {
   const GaugeLayout layout = four_gauge_layout();

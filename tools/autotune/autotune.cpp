@@ -6,8 +6,8 @@
 
 #include "closed_loop/experiments.hpp"
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "tools/design_q/weighted_norm.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/input_error.hpp"
 #include "firmware/can/parameters.hpp"
 #include "firmware/can/protocol.hpp"
 #include "hal/linux/socketcan.hpp"
 #include "tools/can/bus_client.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

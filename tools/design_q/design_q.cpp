@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "firmware/servo.hpp"
 #include "tools/design_q/weighted_norm.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

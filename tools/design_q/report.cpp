@@ -4,10 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/input_error.hpp"
 #include "firmware/servo.hpp"
 #include "tools/design_q/design_q.hpp"
 #include "tools/lib/atomic_file.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

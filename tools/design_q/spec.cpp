@@ -11,10 +11,10 @@
 #include <sstream>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "common/yaml_section.hpp"
 #include "firmware/config.hpp"
 #include "tools/design_q/weighted_norm.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "tools/ident/rational_fit.hpp"
 #include "tools/ident/welch.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools::ident {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "tools/lib/input_error.hpp"
+#include "common/input_error.hpp"
 
 namespace jtf::tools::ident {
 namespace {

@@ -5,7 +5,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "common/constants.hpp"
-#include "tools/lib/input_error.hpp"
+#include "common/input_error.hpp"
 
 namespace jtf::tools::ident {
 namespace {

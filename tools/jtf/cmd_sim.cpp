@@ -41,10 +41,10 @@ std::vector<double> parse_freqs(const std::string& text) {
       used = 0;
     }
     if (used != item.size() || !(v > 0.0) || !std::isfinite(v))
-      throw ConfigError("--freqs: '" + item + "' is not a positive number (rad/s)");
+      throw InputError("--freqs: '" + item + "' is not a positive number (rad/s)");
     freqs.push_back(v);
   }
-  if (freqs.empty()) throw ConfigError("--freqs: give at least one frequency");
+  if (freqs.empty()) throw InputError("--freqs: give at least one frequency");
   return freqs;
 }
 
@@ -80,10 +80,9 @@ void make_out_dir(const std::string& out_dir) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(out_dir, error);
   if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
-    throw ConfigError("--out: " + out_dir + ": not a folder");
+    throw InputError("--out: " + out_dir + ": not a folder");
   std::filesystem::create_directories(out_dir, error);
-  if (error)
-    throw ConfigError("--out: " + out_dir + ": cannot make the folder: " + error.message());
+  if (error) throw InputError("--out: " + out_dir + ": cannot make the folder: " + error.message());
 }
 
 int run_demo(const RigConfig& rig, const std::string& out_dir, const std::string& q_file,
@@ -178,8 +177,8 @@ void refuse_options_not_for(const SimOptions& o) {
     if (experiments.empty() || experiments.count(o.experiment) != 0) continue;
     std::string names;
     for (const std::string& e : experiments) names += (names.empty() ? "" : ", ") + e;
-    throw ConfigError(option + ": does not apply to sim " + o.experiment + " (only to " + names +
-                      ")");
+    throw InputError(option + ": does not apply to sim " + o.experiment + " (only to " + names +
+                     ")");
   }
 }
 
@@ -189,7 +188,7 @@ std::optional<std::uint64_t> parse_seed(const std::string& text) {
   std::uint64_t seed = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
   if (error != std::errc() || end != text.data() + text.size())
-    throw ConfigError(
+    throw InputError(
         "--seed: must be a whole number in [0, 18446744073709551615] (64 bits), got '" + text +
         "'");
   return seed;
@@ -203,7 +202,7 @@ double rig_seconds(const SimOptions& o, double low_s, double high_s, double defa
     std::ostringstream why;
     why << "--seconds: must be in [" << low_s << ", " << high_s << "] s for sim " << o.experiment
         << " (0: " << default_s << " s)";
-    throw ConfigError(why.str());
+    throw InputError(why.str());
   }
   return o.seconds;
 }
@@ -224,7 +223,7 @@ struct SimOutputs {
 // The sensor rigs of section 4.2: their CSVs are what `jtf sensor calibrate / modal` read.
 int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
   const SensorConfig& sensor = rig.plant.sensor;
-  if (!o.svg_path.empty()) throw ConfigError("--svg: sim " + o.experiment + " writes no plot");
+  if (!o.svg_path.empty()) throw InputError("--svg: sim " + o.experiment + " writes no plot");
   const std::optional<std::uint64_t> seed = parse_seed(o.seed_text);
   if (o.experiment == "static") {
     StaticTestConfig test;
@@ -251,7 +250,7 @@ int run_sensor_rig(const SimOptions& o, const RigConfig& rig) {
   try {
     d = run_hammer_test(sensor, test);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(e.what());
+    throw InputError(e.what());
   }
   if (outputs.csv)
     jtf::tools::write_csv(outputs.csv->stream(), {"t", "output_V"}, {d.t, d.output_V});

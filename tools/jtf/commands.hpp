@@ -1,6 +1,6 @@
 // The subcommands of `jtf`, one file each. An add_* function registers its subcommand on `app`
 // and, when that subcommand is chosen, sets `action` to the work to run after parsing. The work
-// returns the exit code, or throws jtf::tools::InputError / jtf::closed_loop::ConfigError for bad
+// returns the exit code, or throws jtf::InputError (common/input_error.hpp) for bad
 // input: main() then prints "error: <what>" on stderr and exits with 2. Work validates all its
 // input before it writes any file, so a rejected run writes nothing.
 #pragma once

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "tools/lib/input_error.hpp"
+#include "common/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "common/input_error.hpp"
 #include "tools/lib/atomic_file.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {

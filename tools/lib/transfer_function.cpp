@@ -4,7 +4,7 @@
 #include <sstream>
 #include <unsupported/Eigen/Polynomials>
 
-#include "tools/lib/input_error.hpp"
+#include "common/input_error.hpp"
 
 namespace jtf::tools {
 

@@ -6,11 +6,11 @@
 #include <memory>
 #include <sstream>
 
+#include "common/input_error.hpp"
 #include "common/yaml_section.hpp"
 #include "sim/plant_config.hpp"
 #include "tools/jtf/commands.hpp"
 #include "tools/lib/csv.hpp"
-#include "tools/lib/input_error.hpp"
 #include "tools/sensor/sensor_analysis.hpp"
 
 namespace jtf::tools {

@@ -7,10 +7,10 @@
 #include <unsupported/Eigen/FFT>
 
 #include "common/constants.hpp"
+#include "common/input_error.hpp"
 #include "sim/plant_config.hpp"
 #include "sim/random.hpp"
 #include "sim/sensor_rigs.hpp"
-#include "tools/lib/input_error.hpp"
 
 namespace jtf::tools {
 namespace {
