@@ -143,7 +143,7 @@ jtf_test(test_pil LABEL simulation LINK jtf_pil_scenario jtf_sim)
 
 # The fault matrix (firmware/faults.hpp): every fault injected through the sim backend.
 jtf_test(test_fault_matrix LABEL simulation SANITIZE LINK jtf_closed_loop jtf_can jtf_hal_loopback)
-jtf_test(test_fault_docs LABEL unit LINK jtf_can_tools)
+jtf_test(test_generated_docs LABEL unit LINK jtf_can_tools)
 jtf_test(test_atomic_file LABEL unit LINK jtf_tools_lib)
 jtf_test(test_saved_config LABEL unit LINK jtf_closed_loop jtf_can)
 jtf_test(test_scope_stream LABEL unit LINK jtf_scope)

@@ -1,4 +1,5 @@
-// The robot-bus protocol, frame by frame, over the in-process bus with the simulated joint.
+// The robot-bus protocol, frame by frame, over the in-process bus with the simulated joint (the
+// documents generated from its table: tests/test_generated_docs.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,19 +26,6 @@ std::string read_file(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string between(const std::string& text, const std::string& begin, const std::string& end) {
-  const auto a = text.find(begin), b = text.find(end);
-  if (a == std::string::npos || b == std::string::npos) return "<markers missing>";
-  return text.substr(a + begin.size() + 1, b - a - begin.size() - 1);
-}
-
-TEST(CanDocs, TheDocAndTheDbcAgreeWithTheTable) {
-  const std::string doc = read_file(JTF_SOURCE_DIR "/docs/can-protocol.md");
-  EXPECT_EQ(between(doc, "<!-- frames:begin -->", "<!-- frames:end -->"), markdown_frame_table());
-  EXPECT_EQ(between(doc, "<!-- params:begin -->", "<!-- params:end -->"), markdown_param_table());
-  EXPECT_EQ(read_file(JTF_SOURCE_DIR "/docs/jtf.dbc"), dbc_text(1));
 }
 
 struct Rig {
