@@ -18,20 +18,7 @@
 
 namespace {
 
-namespace reg = jtf::hal::stm32f405::registers;
-using jtf::hal::CanBus;
-using jtf::hal::CanFrame;
-using jtf::hal::CanStatus;
-using jtf::hal::stm32f405::BxCan;
-using jtf::hal::stm32f405::BxCanConfig;
-using jtf::hal::stm32f405::BxCanFilter;
-using jtf::hal::stm32f405::BxCanInitStatus;
-using jtf::hal::stm32f405::kBxCanRxRingFrames;
-using jtf::test::can_contract::as_received;
-using jtf::test::can_contract::describe;
-using jtf::test::can_contract::frame;
-using jtf::test::can_contract::same;
-using jtf::test::stm32f405::BxCanModel;
+// The names of the driver, the model and the contract's frame helpers: bxcan_test_setup.hpp.
 using namespace jtf::test::stm32f405;
 
 // The model is not built to agree: without TXFP the identifiers decide (RM0090 32.7.1).

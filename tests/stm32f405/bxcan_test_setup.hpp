@@ -9,17 +9,24 @@
 #include <vector>
 
 #include "hal/stm32f405/bxcan.hpp"
+#include "tests/can_contract.hpp"
 #include "tests/stm32f405/bxcan_model.hpp"
 
 namespace jtf::test::stm32f405 {
 
 namespace reg = jtf::hal::stm32f405::registers;
+using jtf::hal::CanBus;
 using jtf::hal::CanFrame;
 using jtf::hal::CanStatus;
 using jtf::hal::stm32f405::BxCan;
 using jtf::hal::stm32f405::BxCanConfig;
 using jtf::hal::stm32f405::BxCanFilter;
 using jtf::hal::stm32f405::BxCanInitStatus;
+using jtf::hal::stm32f405::kBxCanRxRingFrames;
+using jtf::test::can_contract::as_received;
+using jtf::test::can_contract::describe;
+using jtf::test::can_contract::frame;
+using jtf::test::can_contract::same;
 
 inline constexpr std::uint32_t kApb1 = 42'000'000;
 
